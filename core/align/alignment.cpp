@@ -1,0 +1,174 @@
+#include "core/align/alignment.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/util/error.h"
+
+namespace blendmap::core {
+
+void fitSimilarity(const Eigen::MatrixXd& src, const Eigen::MatrixXd& dst, Eigen::Matrix3d& R, Eigen::Vector3d& t,
+                   double& scale) {
+  Eigen::Matrix4d T = Eigen::umeyama(src.transpose(), dst.transpose(), true);
+  Eigen::Matrix3d sR = T.topLeftCorner<3, 3>();
+  scale = std::cbrt(sR.determinant());
+  R = sR / scale;
+  t = T.topRightCorner<3, 1>();
+}
+
+Eigen::Isometry3d fitRigid(const Eigen::MatrixXd& src, const Eigen::MatrixXd& dst) {
+  Eigen::Matrix4d T = Eigen::umeyama(src.transpose(), dst.transpose(), false);
+  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+  iso.matrix() = T;
+  return iso;
+}
+
+namespace {
+Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& M, const std::vector<int>& rows) {
+  Eigen::MatrixXd out(rows.size(), 3);
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = M.row(rows[i]);
+  return out;
+}
+
+// Rigid fit with one round of outlier rejection: a stable marker that the actor moved (a raised brow) must not
+// drag the head pose.
+Eigen::Isometry3d robustRigid(const Eigen::MatrixXd& src, const Eigen::MatrixXd& dst, double outlierFactor,
+                              double& rms) {
+  Eigen::Isometry3d T = fitRigid(src, dst);
+  Eigen::VectorXd res = ((src * T.linear().transpose()).rowwise() + T.translation().transpose() - dst).rowwise().norm();
+  if (src.rows() > 4 && outlierFactor > 0) {
+    std::vector<double> sorted(res.data(), res.data() + res.size());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    double limit = outlierFactor * std::max(sorted[sorted.size() / 2], 1e-12);
+    std::vector<int> keep;
+    for (int i = 0; i < res.size(); ++i)
+      if (res[i] <= limit) keep.push_back(i);
+    if (keep.size() >= 3 && keep.size() < static_cast<size_t>(res.size())) {
+      T = fitRigid(gatherRows(src, keep), gatherRows(dst, keep));
+      res = ((src * T.linear().transpose()).rowwise() + T.translation().transpose() - dst).rowwise().norm();
+    }
+  }
+  rms = std::sqrt(res.squaredNorm() / std::max<Eigen::Index>(1, res.size()));
+  return T;
+}
+}  // namespace
+
+Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& markerVertices,
+                    const AlignmentOptions& options) {
+  const int nm = take.numMarkers();
+  const int nf = take.numFrames();
+  Alignment out;
+  if (options.neutralFrame >= 0) {
+    auto it = std::find(take.frameNumbers.begin(), take.frameNumbers.end(), options.neutralFrame);
+    if (it == take.frameNumbers.end())
+      throw Error(take.source + ": there is no frame " + std::to_string(options.neutralFrame) +
+                  " for --neutral-frame (the take has frames " + std::to_string(take.frameNumbers.front()) + ".." +
+                  std::to_string(take.frameNumbers.back()) + ")");
+    out.neutralFrameIndex = static_cast<int>(it - take.frameNumbers.begin());
+  }
+  const int f0 = out.neutralFrameIndex;
+  const int f0number = take.frameNumbers[f0];
+
+  // 1. Similarity on the neutral frame.
+  std::vector<bool> excluded(nm, false);
+  for (int m : options.excluded)
+    if (m >= 0 && m < nm) excluded[m] = true;
+  std::vector<int> present0;
+  for (int m = 0; m < nm; ++m)
+    if (take.present(f0, m) && !excluded[m]) present0.push_back(m);
+  if (present0.size() < 3)
+    throw Error(take.source + ": the neutral frame " + std::to_string(f0number) + " has only " +
+                std::to_string(present0.size()) +
+                " markers present; alignment needs at least three (choose another --neutral-frame)");
+  Eigen::MatrixXd src = gatherRows(take.positions[f0], present0);
+  Eigen::MatrixXd dst(present0.size(), 3);
+  for (size_t i = 0; i < present0.size(); ++i) dst.row(static_cast<Eigen::Index>(i)) = rig.neutral.row(markerVertices[present0[i]]);
+  {
+    Eigen::MatrixXd centred = src.rowwise() - src.colwise().mean();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
+    const auto s = svd.singularValues();
+    if (s.size() < 2 || s[1] < 1e-9 * std::max(1.0, s[0]))
+      throw Error(take.source + ": the markers of the neutral frame " + std::to_string(f0number) +
+                  " are (nearly) collinear; alignment needs markers spread over the face");
+  }
+  fitSimilarity(src, dst, out.rotation, out.translation, out.scale);
+  if (!(out.scale > 0) || !std::isfinite(out.scale))
+    throw Error(take.source + ": cannot align the neutral frame to the rig (degenerate scale); check the marker map");
+  auto toRig = [&](const Eigen::MatrixXd& P) -> Eigen::MatrixXd {
+    return ((out.scale * P * out.rotation.transpose()).rowwise() + out.translation.transpose());
+  };
+  {
+    Eigen::MatrixXd mapped = toRig(src);
+    out.neutralRms = std::sqrt((mapped - dst).squaredNorm() / static_cast<double>(src.rows()));
+  }
+
+  // Reference positions of each marker in rig space: the aligned neutral frame where present, else the rig vertex.
+  Eigen::MatrixXd reference(nm, 3);
+  {
+    Eigen::MatrixXd a0 = toRig(take.positions[f0]);
+    for (int m = 0; m < nm; ++m)
+      reference.row(m) = take.present(f0, m) ? Eigen::RowVector3d(a0.row(m)) : Eigen::RowVector3d(rig.neutral.row(markerVertices[m]));
+  }
+
+  // 2. Stable markers.
+  if (!options.stableMarkers.empty()) {
+    for (const auto& name : options.stableMarkers) {
+      int m = take.markerIndex(name);
+      if (m < 0) throw Error(take.source + ": the stable marker '" + name + "' (--stable) is not in the take");
+      out.stableMarkers.push_back(m);
+    }
+    if (out.stableMarkers.size() < 3) throw Error("--stable needs at least three markers for a rigid fit");
+  } else {
+    const Eigen::VectorXd motion = rig.maxDisplacement();
+    std::vector<int> order;
+    for (int m = 0; m < nm; ++m)
+      if (!excluded[m]) order.push_back(m);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return motion[markerVertices[a]] < motion[markerVertices[b]]; });
+    const int candidates = static_cast<int>(order.size());
+    int count = std::max(options.minStable, static_cast<int>(std::lround(options.stableFraction * candidates)));
+    count = std::clamp(count, std::min(3, candidates), candidates);
+    out.stableMarkers.assign(order.begin(), order.begin() + count);
+    std::sort(out.stableMarkers.begin(), out.stableMarkers.end());
+  }
+
+  // 3. Per-frame rigid stabilisation and displacements.
+  out.aligned.resize(nf);
+  out.displacement.resize(nf);
+  out.headMotion.assign(nf, Eigen::Isometry3d::Identity());
+  out.stableRms.assign(nf, 0.0);
+  Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+  for (int f = 0; f < nf; ++f) {
+    Eigen::MatrixXd A = toRig(take.positions[f]);  // NaN rows stay NaN
+    if (options.stabilize) {
+      std::vector<int> use;
+      for (int m : out.stableMarkers)
+        if (take.present(f, m)) use.push_back(m);
+      Eigen::Isometry3d T = previous;
+      if (use.size() >= 3) {
+        double rms = 0;
+        T = robustRigid(gatherRows(A, use), gatherRows(reference, use), options.outlierFactor, rms);
+        out.stableRms[f] = rms;
+      } else {
+        ++out.framesWithoutStableFit;
+      }
+      previous = T;
+      out.headMotion[f] = T.inverse();
+      A = (A * T.linear().transpose()).rowwise() + T.translation().transpose();
+    }
+    Eigen::MatrixXd D(nm, 3);
+    for (int m = 0; m < nm; ++m) {
+      const Eigen::RowVector3d base = options.reference == DisplacementReference::RigNeutral
+                                          ? Eigen::RowVector3d(rig.neutral.row(markerVertices[m]))
+                                          : Eigen::RowVector3d(reference.row(m));
+      D.row(m) = A.row(m) - base;  // NaN propagates for missing samples
+    }
+    out.aligned[f] = std::move(A);
+    out.displacement[f] = std::move(D);
+  }
+  return out;
+}
+
+}  // namespace blendmap::core

@@ -1,0 +1,69 @@
+#pragma once
+// Bringing a take into rig space (method.md, "Alignment").
+//
+// 1. On the neutral frame, a similarity transform (rotation, translation, uniform scale; Umeyama 1991) takes the
+//    markers onto the rig neutral's marker vertices: this fixes units and placement.
+// 2. On every frame, a rigid transform (no scale) fitted on the stable markers only removes head motion. Stable
+//    markers are given by name or chosen automatically as the markers that the rig's poses move least.
+// 3. Target displacement r_j(f) = x_j(f) - P0(v_j) (method.md), or, for an actor who is not the rig,
+//    x_j(f) - x_j(neutral frame) (displacement transfer relative to the take's own neutral).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "core/rig/rig.h"
+#include "core/take/take.h"
+
+namespace blendmap::core {
+
+enum class DisplacementReference {
+  RigNeutral,    ///< r = x(f) - P0(v): method.md's definition; right when the take was made on this rig
+  NeutralFrame,  ///< r = x(f) - x(neutral frame): transfers motion, not shape; right for real actors
+};
+
+struct AlignmentOptions {
+  /// Frame number (as in the take file) of the neutral frame; -1 = the take's first frame.
+  int neutralFrame = -1;
+  /// Stable marker names used to remove head motion; empty = choose automatically.
+  std::vector<std::string> stableMarkers;
+  /// Automatic choice: this fraction of the markers, those the rig's poses move least...
+  double stableFraction = 0.2;
+  /// ...but at least this many (at least 3 are needed for a rigid fit).
+  int minStable = 4;
+  /// Remove head motion with a per-frame rigid fit (off: only the neutral-frame similarity is applied).
+  bool stabilize = true;
+  /// Rigid fits drop stable markers whose residual exceeds this multiple of the median residual, then refit.
+  double outlierFactor = 3.0;
+  /// What the target displacement is measured from.
+  DisplacementReference reference = DisplacementReference::RigNeutral;
+  /// Take marker indices that take no part in any fit (held-out markers): they are aligned and measured only.
+  std::vector<int> excluded;
+};
+
+struct Alignment {
+  int neutralFrameIndex = 0;            ///< index into the take's frames
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< similarity: x_rig = scale * R * x + t
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+  double neutralRms = 0.0;              ///< RMS of the similarity fit on the neutral frame, rig units
+  std::vector<int> stableMarkers;       ///< take marker indices used for stabilisation
+  std::vector<Eigen::Isometry3d> headMotion;  ///< per frame: the rigid transform that was removed
+  std::vector<double> stableRms;        ///< per frame: RMS residual of the rigid fit on stable markers, rig units
+  int framesWithoutStableFit = 0;       ///< frames where too few stable markers were present (previous pose kept)
+  std::vector<Eigen::MatrixXd> aligned;  ///< per frame, #M by 3 marker positions in rig space (NaN = missing)
+  std::vector<Eigen::MatrixXd> displacement;  ///< per frame, #M by 3 target displacements r (NaN = missing)
+};
+
+/// Aligns `take` to `rig`; markerVertices[m] is the rig vertex of take marker m. Throws Error (naming the frame or
+/// markers) when the neutral frame has fewer than three markers or stable markers are unknown.
+Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& markerVertices,
+                    const AlignmentOptions& options = {});
+
+/// Least-squares similarity (or rigid when withScale is false) taking src rows onto dst rows (both k by 3).
+Eigen::Isometry3d fitRigid(const Eigen::MatrixXd& src, const Eigen::MatrixXd& dst);
+void fitSimilarity(const Eigen::MatrixXd& src, const Eigen::MatrixXd& dst, Eigen::Matrix3d& R, Eigen::Vector3d& t,
+                   double& scale);
+
+}  // namespace blendmap::core

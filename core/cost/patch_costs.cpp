@@ -1,0 +1,123 @@
+#include "core/cost/patch_costs.h"
+
+#include <cmath>
+
+#include "core/util/error.h"
+
+namespace blendmap::core {
+
+PatchCostModel::PatchCostModel(const Rig& rig, const std::vector<int>& featureVertices, const FeatureGraph& graph,
+                               const CostOptions& options)
+    : options_(options), numPoses_(rig.numPoses()), labels_(rig.numPoses()) {
+  const int nf = static_cast<int>(featureVertices.size());
+  if (graph.numFeatures() != nf) throw Error("internal: the feature graph and the features disagree");
+  D_.resize(nf);
+  double sum = 0.0;
+  for (int i = 0; i < nf; ++i) {
+    Eigen::MatrixXf D(3, numPoses_);
+    for (int p = 0; p < numPoses_; ++p) {
+      D.col(p) = rig.deltas[p].row(featureVertices[i]).transpose().cast<float>();
+      sum += rig.deltas[p].row(featureVertices[i]).squaredNorm();
+    }
+    D_[i] = std::move(D);
+  }
+  sigma2_ = nf > 0 ? sum / (static_cast<double>(nf) * numPoses_) : 1.0;
+  if (!(sigma2_ > 0.0))
+    throw Error("no pose moves any of the features' vertices; the marker map or the rig is wrong (sigma^2 = 0)");
+  patches_.resize(nf);
+  G_.resize(nf);
+  for (int i = 0; i < nf; ++i) {
+    patches_[i] = graph.patch(i);
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(numPoses_, numPoses_);
+    for (int j : patches_[i]) G.noalias() += D_[j].cast<double>().transpose() * D_[j].cast<double>();
+    G_[i] = G.cast<float>();
+  }
+}
+
+FrameProjection PatchCostModel::project(const Eigen::MatrixXd& displacement) const {
+  const int nf = numFeatures();
+  FrameProjection out;
+  out.b.setZero(numPoses_, nf);
+  out.c.assign(nf, 0.0f);
+  out.present.assign(nf, 0);
+  out.gram.assign(nf, -1);
+  std::vector<bool> have(nf);
+  for (int j = 0; j < nf; ++j) have[j] = !std::isnan(displacement(j, 0));
+  // Per-marker projections D_j^T r_j, shared by every patch that contains marker j.
+  Eigen::MatrixXf proj(numPoses_, nf);
+  std::vector<float> norm2(nf, 0.0f);
+  for (int j = 0; j < nf; ++j) {
+    if (!have[j]) continue;
+    Eigen::Vector3f r = displacement.row(j).transpose().cast<float>();
+    proj.col(j).noalias() = D_[j].transpose() * r;
+    norm2[j] = r.squaredNorm();
+  }
+  for (int i = 0; i < nf; ++i) {
+    bool complete = true;
+    for (int j : patches_[i]) {
+      if (!have[j]) {
+        complete = false;
+        continue;
+      }
+      out.b.col(i) += proj.col(j);
+      out.c[i] += norm2[j];
+      ++out.present[i];
+    }
+    if (!complete) {
+      Eigen::MatrixXf G = Eigen::MatrixXf::Zero(numPoses_, numPoses_);
+      for (int j : patches_[i])
+        if (have[j]) G.noalias() += D_[j].transpose() * D_[j];
+      out.gram[i] = static_cast<int>(out.partialGrams.size());
+      out.partialGrams.push_back(std::move(G));
+    }
+  }
+  return out;
+}
+
+float PatchCostModel::scale(const FrameProjection& frame, int i) const {
+  if (frame.present[i] == 0) return 0.0f;
+  return options_.normalise ? static_cast<float>(1.0 / (frame.present[i] * sigma2_)) : 1.0f;
+}
+
+void PatchCostModel::unaryFeature(const FrameProjection& frame, int i, float* out) const {
+  const int L = labels_.size();
+  const float s = scale(frame, i);
+  if (s == 0.0f) {
+    std::fill(out, out + L, 0.0f);
+    return;
+  }
+  const Eigen::MatrixXf& G = gramOf(frame, i);
+  const float* b = frame.b.col(i).data();
+  const float c = frame.c[i];
+  int l = 0;
+  for (int a = 0; a < numPoses_; ++a) {
+    const float gaa = G(a, a), ba = b[a];
+    for (int q = a + 1; q < numPoses_; ++q, ++l)
+      out[l] = s * fitPosePair<float>(gaa, G(a, q), G(q, q), ba, b[q], c, options_.domain).cost;
+  }
+}
+
+void PatchCostModel::unary(const FrameProjection& frame, float* out) const {
+  const size_t L = static_cast<size_t>(labels_.size());
+  for (int i = 0; i < numFeatures(); ++i) unaryFeature(frame, i, out + i * L);
+}
+
+PairFit<float> PatchCostModel::fit(const FrameProjection& frame, int feature, int label) const {
+  const float s = scale(frame, feature);
+  if (s == 0.0f) return {0.0f, 0.0f, 0.0f};
+  const Eigen::MatrixXf& G = gramOf(frame, feature);
+  const int a = labels_.poseA(label), q = labels_.poseB(label);
+  const float* b = frame.b.col(feature).data();
+  PairFit<float> f = fitPosePair<float>(G(a, a), G(a, q), G(q, q), b[a], b[q], frame.c[feature], options_.domain);
+  f.cost *= s;
+  return f;
+}
+
+size_t PatchCostModel::memoryBytes() const {
+  size_t bytes = 0;
+  for (const auto& g : G_) bytes += static_cast<size_t>(g.size()) * sizeof(float);
+  for (const auto& d : D_) bytes += static_cast<size_t>(d.size()) * sizeof(float);
+  return bytes;
+}
+
+}  // namespace blendmap::core

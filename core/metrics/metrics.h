@@ -1,0 +1,75 @@
+#pragma once
+// The metrics every report, table and benchmark uses (method.md, "Metrics"), computed one way only, here.
+//
+//  marker RMS          RMS distance between aligned target markers and the blended mesh at their vertices (features)
+//  held-out marker RMS the same at markers hidden from the solve
+//  dense RMS           RMS over frames and moving vertices between output and truth (needs truth); also the
+//                      "do-nothing" RMS of the neutral against the truth, the natural scale for it
+//  label flips         fraction of (feature, frame > first) whose label differs from the previous frame's
+//  edge discontinuity  fraction of graph edges whose two labels differ, averaged over frames
+//  poses per frame     distinct non-neutral poses in any feature's label, averaged over frames
+//  jitter ratio        sum |x(f+1) - 2x(f) + x(f-1)| over moving vertices and frames, output over truth
+
+#include <Eigen/Core>
+#include <limits>
+#include <vector>
+
+#include "core/cost/label_set.h"
+#include "core/graph/feature_graph.h"
+
+namespace blendmap::core {
+
+struct TakeMetrics {
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  double markerRms = kNone;
+  double heldoutMarkerRms = kNone;
+  double labelFlips = kNone;
+  double edgeDiscontinuity = kNone;
+  double posesPerFrame = kNone;
+  double denseRms = kNone;
+  double denseRmsDoNothing = kNone;
+  double jitterRatio = kNone;
+  std::vector<double> frameMarkerRms;  ///< per frame
+  std::vector<double> frameDenseRms;   ///< per frame (empty without truth)
+  std::vector<int> frameFlips;         ///< per frame: features whose label changed from the previous frame
+  std::vector<int> framePoses;         ///< per frame: distinct poses used
+  bool hasTruth() const { return !frameDenseRms.empty(); }
+};
+
+/// Label-only metrics of a sequence of per-frame labelings (frames by features).
+void labelMetrics(const std::vector<std::vector<int>>& labels, const FeatureGraph& graph, const LabelSet& labelSet,
+                  TakeMetrics& out);
+
+/// Accumulates the geometric metrics frame by frame, so whole takes never need to be held in memory.
+class MetricsAccumulator {
+ public:
+  /// `moving` = the rig's moving vertices (Rig::movingVertices()); `neutral` is #V by 3.
+  MetricsAccumulator(const Eigen::MatrixXd& neutral, std::vector<int> moving);
+
+  /// One frame: `output` the blended mesh (#V by 3); `targets` the aligned target markers (#M by 3, NaN missing) at
+  /// `markerVertices`; `heldOut[m]` true for markers hidden from the solve; `truth` the true mesh or nullptr.
+  void addFrame(const Eigen::MatrixXd& output, const Eigen::MatrixXd& targets, const std::vector<int>& markerVertices,
+                const std::vector<bool>& heldOut, const Eigen::MatrixXd* truth);
+  /// Same, when only the marker vertices of the output were computed (`outputAtMarkers` is #M by 3).
+  void addMarkerFrame(const Eigen::MatrixXd& outputAtMarkers, const Eigen::MatrixXd& targets,
+                      const std::vector<bool>& heldOut);
+  /// Fills the geometric fields of `out`.
+  void finish(TakeMetrics& out) const;
+
+ private:
+  void addMarkers(const Eigen::MatrixXd& outputAtMarkers, const Eigen::MatrixXd& targets,
+                  const std::vector<bool>& heldOut);
+  const Eigen::MatrixXd& neutral_;
+  std::vector<int> moving_;
+  double markerSq_ = 0, heldoutSq_ = 0;
+  long markerN_ = 0, heldoutN_ = 0;
+  double denseSq_ = 0, nothingSq_ = 0;
+  long denseN_ = 0;
+  double jitterOut_ = 0, jitterTruth_ = 0;
+  std::vector<double> frameMarker_, frameDense_;
+  // The last two frames at the moving vertices, for second differences.
+  Eigen::MatrixXd out1_, out2_, truth1_, truth2_;
+  int framesWithTruth_ = 0;
+};
+
+}  // namespace blendmap::core

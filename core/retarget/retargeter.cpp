@@ -1,0 +1,230 @@
+#include "core/retarget/retargeter.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "core/util/error.h"
+
+namespace blendmap::core {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+}  // namespace
+
+std::string solverName(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::Independent: return "independent";
+    case SolverKind::Bp: return "bp";
+  }
+  return "?";
+}
+
+SolverKind parseSolverKind(const std::string& name) {
+  if (name == "bp") return SolverKind::Bp;
+  if (name == "independent") return SolverKind::Independent;
+  throw Error("unknown solver '" + name + "' (use bp or independent)");
+}
+
+int TakeSolution::numSolved() const {
+  int n = 0;
+  for (const auto& f : frames) n += f.solved ? 1 : 0;
+  return n;
+}
+
+size_t FrameCosts::bytes() const {
+  size_t b = unary.size() * sizeof(float) + static_cast<size_t>(projection.b.size()) * sizeof(float);
+  for (const auto& g : projection.partialGrams) b += static_cast<size_t>(g.size()) * sizeof(float);
+  return b + projection.c.size() * sizeof(float) + projection.present.size() * 2 * sizeof(int);
+}
+
+Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> markerVertices, const RetargetSetup& setup)
+    : rig_(rig), take_(take), setup_(setup), markerVertices_(std::move(markerVertices)) {
+  if (static_cast<int>(markerVertices_.size()) != take.numMarkers())
+    throw Error("internal: one rig vertex per take marker is needed");
+  std::vector<bool> excluded(take.numMarkers(), false);
+  for (int m : setup.excludedMarkers)
+    if (m >= 0 && m < take.numMarkers()) excluded[m] = true;
+  for (int m = 0; m < take.numMarkers(); ++m)
+    if (!excluded[m]) {
+      featureMarkers_.push_back(m);
+      featureVertices_.push_back(markerVertices_[m]);
+    }
+  if (featureMarkers_.size() < 2) throw Error(take.source + ": retargeting needs at least two markers as features");
+  AlignmentOptions align = setup.alignment;
+  align.excluded.insert(align.excluded.end(), setup.excludedMarkers.begin(), setup.excludedMarkers.end());
+  alignment_ = alignTake(take, rig, markerVertices_, align);
+  topology_ = buildMeshTopology(rig);
+  graph_ = buildFeatureGraph(rig, topology_, featureVertices_, setup.graph);
+  costs_ = std::make_unique<PatchCostModel>(rig, featureVertices_, graph_, setup.cost);
+  blender_ = std::make_unique<Blender>(rig, topology_, featureVertices_, setup.blend);
+  cache_.resize(take.numFrames());
+}
+
+Eigen::MatrixXd Retargeter::featureDisplacements(int frame) const {
+  const Eigen::MatrixXd& D = alignment_.displacement[frame];
+  Eigen::MatrixXd out(numFeatures(), 3);
+  for (int i = 0; i < numFeatures(); ++i) out.row(i) = D.row(featureMarkers_[i]);
+  return out;
+}
+
+Eigen::MatrixXd Retargeter::targetPositions(int frame) const {
+  const Eigen::MatrixXd& D = alignment_.displacement[frame];
+  Eigen::MatrixXd out(D.rows(), 3);
+  for (int m = 0; m < D.rows(); ++m) out.row(m) = rig_.neutral.row(markerVertices_[m]) + D.row(m);
+  return out;
+}
+
+std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame) {
+  {
+    std::lock_guard<std::mutex> lock(cacheMutex_);
+    if (cache_[frame]) return cache_[frame];
+  }
+  auto t0 = Clock::now();
+  auto costs = std::make_shared<FrameCosts>();
+  costs->projection = costs_->project(featureDisplacements(frame));
+  costs->unary.resize(static_cast<size_t>(numFeatures()) * labels().size());
+  costs_->unary(costs->projection, costs->unary.data());
+  const double ms = msSince(t0);
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  unaryMs_ += ms;
+  ++unaryFrames_;
+  if (cache_[frame]) return cache_[frame];  // another thread won the race; keep one copy
+  const size_t bytes = costs->bytes();
+  while (cachedBytes_ + bytes > setup_.unaryCacheBytes && !cacheOrder_.empty()) {
+    const int old = cacheOrder_.front();
+    cacheOrder_.erase(cacheOrder_.begin());
+    if (cache_[old]) {
+      cachedBytes_ -= cache_[old]->bytes();
+      cache_[old].reset();
+    }
+  }
+  cache_[frame] = costs;
+  cacheOrder_.push_back(frame);
+  cachedBytes_ += bytes;
+  return costs;
+}
+
+void Retargeter::precompute(SolveVisitor* visitor) {
+  int threads = setup_.threads > 0 ? setup_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, 64);
+  std::atomic<int> next{0}, done{0};
+  std::atomic<bool> cancelled{false}, full{false};
+  const int nf = numFrames();
+  auto work = [&](bool reporter) {
+    while (!cancelled && !full) {
+      const int f = next++;
+      if (f >= nf) return;
+      const size_t bytes = frameCosts(f)->bytes();
+      // Past the cap, computing more would only evict what we just computed.
+      if (cachedBytes() + bytes > setup_.unaryCacheBytes) full = true;
+      const int d = ++done;
+      if (reporter && visitor && !visitor->frame(f, d, nf)) cancelled = true;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, false);
+  work(true);
+  for (auto& t : pool) t.join();
+  if (cancelled) throw Cancelled();
+}
+
+double Retargeter::unaryMsTotal() const {
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  return unaryMs_;
+}
+int Retargeter::unaryFramesComputed() const {
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  return unaryFrames_;
+}
+size_t Retargeter::cachedBytes() const {
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  return cachedBytes_;
+}
+
+std::unique_ptr<BpSolver> Retargeter::makeBpSolver(const BpOptions& options) const {
+  return std::make_unique<BpSolver>(labels(), graph_, options);
+}
+
+void Retargeter::computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous,
+                                FrameSolution& out) const {
+  (void)frame;
+  const int nf = numFeatures();
+  auto& w = out.weights;
+  w.wa.resize(nf);
+  w.wb.resize(nf);
+  for (int i = 0; i < nf; ++i) {
+    if (costs.projection.present[i] == 0 && previous && previous->solved && previous->weights.labels[i] == w.labels[i]) {
+      // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
+      w.wa[i] = previous->weights.wa[i];
+      w.wb[i] = previous->weights.wb[i];
+      continue;
+    }
+    PairFit<float> f = costs_->fit(costs.projection, i, w.labels[i]);
+    w.wa[i] = f.wa;
+    w.wb[i] = f.wb;
+  }
+}
+
+FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
+                                     SolveVisitor* visitor) {
+  if (!(params.ks >= 0.0) || !(params.kt >= 0.0) || !std::isfinite(params.ks) || !std::isfinite(params.kt))
+    throw Error("k_s and k_t must be finite and non-negative (got " + std::to_string(params.ks) + ", " +
+                std::to_string(params.kt) + ")");
+  auto costs = frameCosts(frame);
+  FrameSolution out;
+  static const std::vector<int> none;
+  const std::vector<int>& prevLabels = (previous && previous->solved) ? previous->weights.labels : none;
+  if (params.solver == SolverKind::Independent) {
+    solveIndependent(costs->unary.data(), numFeatures(), labels().size(), out.weights.labels);
+    out.stats.converged = true;
+  } else {
+    std::unique_ptr<BpSolver> local;
+    if (!bp) {
+      local = makeBpSolver(params.bp);
+      bp = local.get();
+    }
+    bp->setOptions(params.bp);
+    out.stats = bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, out.weights.labels, visitor, frame);
+  }
+  computeWeights(frame, *costs, previous, out);
+  out.energy = frameEnergy(labels(), graph_, costs->unary.data(), out.weights.labels, prevLabels, params.ks, params.kt);
+  out.solved = true;
+  return out;
+}
+
+void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor) {
+  out.params = params;
+  out.frames.assign(numFrames(), FrameSolution{});
+  out.unaryMs = 0.0;
+  out.solveMs = 0.0;
+  std::unique_ptr<BpSolver> bp = makeBpSolver(params.bp);
+  for (int f = 0; f < numFrames(); ++f) {
+    const double unaryBefore = unaryMsTotal();
+    frameCosts(f);
+    out.unaryMs += unaryMsTotal() - unaryBefore;
+    auto t0 = Clock::now();
+    out.frames[f] = solveFrame(f, f > 0 ? &out.frames[f - 1] : nullptr, params, bp.get(), visitor);
+    out.solveMs += msSince(t0);
+    if (visitor && !visitor->frame(f, f + 1, numFrames())) throw Cancelled();
+  }
+}
+
+TakeSolution Retargeter::solve(const SolveParams& params, SolveVisitor* visitor) {
+  TakeSolution out;
+  solve(params, out, visitor);
+  return out;
+}
+
+Eigen::MatrixXd Retargeter::blendFrame(const FrameSolution& frame) const {
+  Eigen::MatrixXd out;
+  blender_->blend(labels(), frame.weights, out);
+  return out;
+}
+
+}  // namespace blendmap::core

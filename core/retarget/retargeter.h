@@ -1,0 +1,154 @@
+#pragma once
+// The stateful retargeting engine: everything between an aligned take and per-frame pose sets and weights.
+//
+// Construction does the work that does not depend on k_s, k_t or the solver: alignment, mesh topology, feature graph,
+// patches and Gram matrices, blending weights. Per-frame projections and unary costs are computed on first use
+// (or all at once by `precompute`, on several threads) and cached, so a change of k_s, k_t, the iteration cap or
+// damping re-runs only the solve (the studio relies on this). A one-call entry point for scripts is retarget() in
+// retarget/pipeline.h.
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/align/alignment.h"
+#include "core/blend/blender.h"
+#include "core/cost/patch_costs.h"
+#include "core/graph/feature_graph.h"
+#include "core/graph/mesh_topology.h"
+#include "core/rig/rig.h"
+#include "core/solve/bp_solver.h"
+#include "core/solve/energy.h"
+#include "core/solve/visitor.h"
+#include "core/take/take.h"
+
+namespace blendmap::core {
+
+enum class SolverKind {
+  Independent,  ///< Pighin & Lewis 2006: each feature's best pose set alone
+  Bp,           ///< Ma, Fyffe & Debevec 2008: causal loopy BP with spatial and temporal Hamming costs
+};
+std::string solverName(SolverKind kind);
+SolverKind parseSolverKind(const std::string& name);
+
+/// What is fixed when a Retargeter is built.
+struct RetargetSetup {
+  AlignmentOptions alignment;   ///< neutral frame, stable markers, displacement reference
+  FeatureGraphOptions graph;    ///< how features are connected
+  CostOptions cost;             ///< normalisation and weight domain
+  BlendOptions blend;           ///< how feature weights spread over the mesh
+  /// Take markers that are not features (held out for validation); they are still aligned and measured.
+  std::vector<int> excludedMarkers;
+  /// Upper bound on memory for cached unary costs; older frames are evicted and recomputed when needed.
+  size_t unaryCacheBytes = size_t(2) << 30;
+  /// Threads for `precompute` (0 = hardware concurrency).
+  int threads = 0;
+};
+
+/// What may change between solves.
+struct SolveParams {
+  SolverKind solver = SolverKind::Bp;
+  double ks = 0.1;  ///< spatial smoothness weight k_s (normalised cost units)
+  double kt = 0.1;  ///< temporal smoothness weight k_t
+  BpOptions bp;     ///< sweeps, tolerance, damping, warm start
+};
+
+/// One frame's result: labels and weights per feature, the energy reached and BP statistics.
+struct FrameSolution {
+  FeatureWeights weights;
+  EnergyTerms energy;
+  BpFrameStats stats;
+  bool solved = false;
+};
+
+struct TakeSolution {
+  SolveParams params;
+  std::vector<FrameSolution> frames;
+  double unaryMs = 0.0;  ///< time spent computing unaries during this solve (cache misses), milliseconds
+  double solveMs = 0.0;  ///< time spent in the solver (BP or argmin, plus weights), milliseconds
+  int numSolved() const;
+};
+
+/// A cached frame: the projection of its targets and the unary costs (F by L, row-major).
+struct FrameCosts {
+  FrameProjection projection;
+  std::vector<float> unary;
+  size_t bytes() const;
+};
+
+class Retargeter {
+ public:
+  /// `markerVertices[m]` is the rig vertex of take marker m. The rig and take must outlive the Retargeter.
+  Retargeter(const Rig& rig, const Take& take, std::vector<int> markerVertices, const RetargetSetup& setup = {});
+
+  const Rig& rig() const { return rig_; }
+  const Take& take() const { return take_; }
+  const RetargetSetup& setup() const { return setup_; }
+  int numFrames() const { return take_.numFrames(); }
+  int numFeatures() const { return static_cast<int>(featureMarkers_.size()); }
+  /// Take marker index of each feature.
+  const std::vector<int>& featureMarkers() const { return featureMarkers_; }
+  /// Rig vertex of each feature.
+  const std::vector<int>& featureVertices() const { return featureVertices_; }
+  /// Rig vertex of each take marker (features and held-out markers alike).
+  const std::vector<int>& markerVertices() const { return markerVertices_; }
+  const Alignment& alignment() const { return alignment_; }
+  const MeshTopology& topology() const { return topology_; }
+  const FeatureGraph& graph() const { return graph_; }
+  const PatchCostModel& costs() const { return *costs_; }
+  const LabelSet& labels() const { return costs_->labels(); }
+  const Blender& blender() const { return *blender_; }
+
+  /// Target displacements of the features in one frame (F by 3, NaN = missing).
+  Eigen::MatrixXd featureDisplacements(int frame) const;
+  /// Target marker positions in rig space, P0(v) + r, for all take markers (#M by 3, NaN = missing).
+  Eigen::MatrixXd targetPositions(int frame) const;
+
+  /// The frame's projection and unary costs, computed on first use. Thread-safe.
+  std::shared_ptr<const FrameCosts> frameCosts(int frame);
+  /// Computes every frame's costs on `setup.threads` threads (until the cache cap). Throws Cancelled via visitor.
+  void precompute(SolveVisitor* visitor = nullptr);
+  /// Total milliseconds spent computing unaries so far, and how many frames that covered.
+  double unaryMsTotal() const;
+  int unaryFramesComputed() const;
+  size_t cachedBytes() const;
+
+  /// A BP solver over this Retargeter's graph (its messages are the warm-start state).
+  std::unique_ptr<BpSolver> makeBpSolver(const BpOptions& options) const;
+  /// Solves one frame given the previous frame's labels (empty for none), with `bp` holding warm messages.
+  FrameSolution solveFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
+                           SolveVisitor* visitor = nullptr);
+  /// Solves the whole take causally, frame by frame. `out.frames[f]` is complete before visitor->frame(f) is
+  /// called, so a caller may read finished frames from its visitor. Throws Cancelled if the visitor says stop.
+  void solve(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor = nullptr);
+  TakeSolution solve(const SolveParams& params, SolveVisitor* visitor = nullptr);
+
+  /// The blended mesh of one solved frame (#V by 3).
+  Eigen::MatrixXd blendFrame(const FrameSolution& frame) const;
+
+ private:
+  void computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous, FrameSolution& out) const;
+  const Rig& rig_;
+  const Take& take_;
+  RetargetSetup setup_;
+  std::vector<int> markerVertices_;
+  std::vector<int> featureMarkers_;
+  std::vector<int> featureVertices_;
+  Alignment alignment_;
+  MeshTopology topology_;
+  FeatureGraph graph_;
+  std::unique_ptr<PatchCostModel> costs_;
+  std::unique_ptr<Blender> blender_;
+
+  mutable std::mutex cacheMutex_;
+  std::vector<std::shared_ptr<const FrameCosts>> cache_;
+  std::vector<int> cacheOrder_;  ///< frames in insertion order, for eviction
+  size_t cachedBytes_ = 0;
+  double unaryMs_ = 0.0;
+  int unaryFrames_ = 0;
+};
+
+}  // namespace blendmap::core

@@ -1,0 +1,76 @@
+#pragma once
+// Causal min-sum loopy belief propagation over the feature graph, one frame at a time (method.md, "Energy" and
+// "Min-sum loopy BP"; Yedidia, Freeman & Weiss 2003).
+//
+// Frame f minimises sum_i [R_i(t_i) + k_t S(t_i, t'_i)] + k_s sum_E S(t_i, t_j), t' being frame f-1's labels, so
+// the temporal term is a unary theta_i(s) = R_i(s) + k_t S(s, t'_i). Messages m_ij(t) = min_s [h(s) + k_s S(s, t)],
+// h = theta_i + sum_{k in nb(i)\j} m_ki, use the O(L + P) form (bp_message.h) and are normalised to min 0. The
+// schedule is a forward sweep over features in index order followed by a backward sweep, each feature sending all
+// its messages from the latest beliefs; this is exact on chains and trees after one forward+backward pass. Sweeps
+// repeat until the largest message change falls below `tolerance` or `maxSweeps` is reached. Messages persist in
+// the solver, so the next frame (or a re-solve of the same frame after k_s changes) starts warm.
+
+#include <vector>
+
+#include "core/cost/label_set.h"
+#include "core/graph/feature_graph.h"
+#include "core/solve/visitor.h"
+
+namespace blendmap::core {
+
+struct BpOptions {
+  /// Cap on forward+backward sweeps per frame.
+  int maxSweeps = 6;
+  /// Converged when the largest message change in a sweep is below this (normalised cost units).
+  double tolerance = 1e-4;
+  /// Damping lambda in [0, 1): m <- (1 - lambda) m_new + lambda m_old. Helps on graphs where BP oscillates.
+  double damping = 0.0;
+  /// Start each frame from the messages the previous solve left (off: from zero messages).
+  bool warmStart = true;
+  /// Use the O(L + P) message (off: the textbook O(L^2) message, for reference and benchmarks).
+  bool fastMessages = true;
+};
+
+struct BpFrameStats {
+  int sweeps = 0;          ///< sweeps run
+  double change = 0.0;     ///< largest message change in the last sweep
+  bool converged = false;  ///< change fell below the tolerance
+};
+
+class BpSolver {
+ public:
+  BpSolver(const LabelSet& labels, const FeatureGraph& graph, const BpOptions& options = {});
+
+  /// Solves one frame. `unary` is F by L row-major; `previous` holds frame f-1's labels or is empty. Writes the
+  /// argmin-belief labels. Throws Cancelled if the visitor asks to stop.
+  BpFrameStats solveFrame(const float* unary, const std::vector<int>& previous, double ks, double kt,
+                          std::vector<int>& labelsOut, SolveVisitor* visitor = nullptr, int frameIndex = 0);
+
+  /// Beliefs b_i(t) = theta_i(t) + sum_k m_ki(t) of feature i from the last solve (L values).
+  void beliefs(int feature, float* out) const;
+
+  void resetMessages();
+  const std::vector<float>& messages() const { return messages_; }
+  void setMessages(const std::vector<float>& m);
+  const BpOptions& options() const { return options_; }
+  void setOptions(const BpOptions& o) { options_ = o; }
+  /// Number of directed messages (2 |E|).
+  int numMessages() const { return static_cast<int>(target_.size()); }
+
+ private:
+  void sendMessages(int i, float ks, double& change);
+  const LabelSet& labels_;
+  const FeatureGraph& graph_;
+  BpOptions options_;
+  std::vector<int> offset_;   ///< outgoing edges of i: offset_[i] .. offset_[i+1]
+  std::vector<int> target_;   ///< head of each directed edge
+  std::vector<int> reverse_;  ///< the opposite directed edge
+  std::vector<float> messages_;  ///< 2|E| by L
+  std::vector<float> theta_;     ///< F by L, unary + temporal of the last frame
+  std::vector<float> belief_, h_, m_, scratch_;
+};
+
+/// The independent baseline (Pighin & Lewis 2006): each feature's argmin of R_i, ties to the lowest label.
+void solveIndependent(const float* unary, int numFeatures, int numLabels, std::vector<int>& labelsOut);
+
+}  // namespace blendmap::core

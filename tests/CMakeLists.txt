@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One binary for the library's suites: every tests/core/*_test.cpp.
+file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
+add_executable(blendmap_core_tests ${CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+target_include_directories(blendmap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blendmap_core_tests PRIVATE blendmap::core GTest::gtest GTest::gtest_main)
+# Tests find the real data and the built CLI through these.
+target_compile_definitions(blendmap_core_tests PRIVATE
+  BLENDMAP_SHARED_DATA="${BLENDMAP_ROOT}/../shared/data"
+  BLENDMAP_CLI="$<TARGET_FILE:blendmap>"
+  BLENDMAP_SOURCE_DIR="${BLENDMAP_ROOT}")
+add_dependencies(blendmap_core_tests blendmap)
+gtest_discover_tests(blendmap_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -1,0 +1,40 @@
+#pragma once
+// Helpers shared by the test suites: temporary folders, running the CLI, locating ../shared/data.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace blendmap::test {
+
+/// A fresh empty folder under the system temp dir, removed when the object goes away.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag = "blendmap-test");
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::string str(const std::string& child = "") const { return child.empty() ? path_.string() : (path_ / child).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exitCode = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs the built `blendmap` CLI with the given argument string (shell-quoted by the caller).
+CommandResult runCli(const std::string& args);
+/// Runs any shell command, capturing stdout+stderr.
+CommandResult runCommand(const std::string& command);
+
+/// ../shared/data, or "" when the folder is absent (tests then GTEST_SKIP with a message).
+std::string sharedDataDir();
+/// Path of the project's source tree.
+std::string sourceDir();
+
+/// Names of the regular files in a folder (sorted), to check that failed commands write nothing.
+std::vector<std::string> listFiles(const std::filesystem::path& dir);
+
+}  // namespace blendmap::test
