@@ -1,0 +1,14 @@
+#pragma once
+// The solver, cost, graph, blending and alignment options shared by `retarget` and `demo`, declared once.
+
+#include "app/cli/args.h"
+#include "core/retarget/pipeline.h"
+
+namespace blendmap::app {
+
+/// Declares --solver, --ks, --kt, --max-sweeps, ... on `args`.
+void declareSolveOptions(Args& args);
+/// Reads them into the job's setup and params (validating ranges).
+void readSolveOptions(const Args& args, core::RetargetJob& job);
+
+}  // namespace blendmap::app
