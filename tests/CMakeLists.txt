@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # One binary for the library's suites: every tests/core/*_test.cpp.
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
-add_executable(blendmap_core_tests ${CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+add_executable(blendmap_core_tests ${CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/tiny_rig.cpp)
 target_include_directories(blendmap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blendmap_core_tests PRIVATE blendmap::core GTest::gtest GTest::gtest_main)
 # Tests find the real data and the built CLI through these.

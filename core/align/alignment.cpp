@@ -32,22 +32,39 @@ Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& M, const std::vector<int>& row
   return out;
 }
 
+// Second over first singular value of the centred points: 0 for collinear points, whose rotation about their
+// line a rigid fit cannot determine.
+double spread(const Eigen::MatrixXd& P) {
+  if (P.rows() < 3) return 0.0;
+  Eigen::MatrixXd centred = P.rowwise() - P.colwise().mean();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
+  const auto s = svd.singularValues();
+  return s[0] > 0 ? s[1] / s[0] : 0.0;
+}
+
 // Rigid fit with one round of outlier rejection: a stable marker that the actor moved (a raised brow) must not
-// drag the head pose.
+// drag the head pose. Residuals below `floor` are never outliers, and a rejection that would leave a degenerate
+// (collinear) set is not taken.
 Eigen::Isometry3d robustRigid(const Eigen::MatrixXd& src, const Eigen::MatrixXd& dst, double outlierFactor,
-                              double& rms) {
+                              double floor, double& rms) {
   Eigen::Isometry3d T = fitRigid(src, dst);
-  Eigen::VectorXd res = ((src * T.linear().transpose()).rowwise() + T.translation().transpose() - dst).rowwise().norm();
+  auto residuals = [&](const Eigen::Isometry3d& X) -> Eigen::VectorXd {
+    return ((src * X.linear().transpose()).rowwise() + X.translation().transpose() - dst).rowwise().norm();
+  };
+  Eigen::VectorXd res = residuals(T);
   if (src.rows() > 4 && outlierFactor > 0) {
     std::vector<double> sorted(res.data(), res.data() + res.size());
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    double limit = outlierFactor * std::max(sorted[sorted.size() / 2], 1e-12);
+    const double limit = std::max(outlierFactor * sorted[sorted.size() / 2], floor);
     std::vector<int> keep;
     for (int i = 0; i < res.size(); ++i)
       if (res[i] <= limit) keep.push_back(i);
     if (keep.size() >= 3 && keep.size() < static_cast<size_t>(res.size())) {
-      T = fitRigid(gatherRows(src, keep), gatherRows(dst, keep));
-      res = ((src * T.linear().transpose()).rowwise() + T.translation().transpose() - dst).rowwise().norm();
+      const Eigen::MatrixXd s = gatherRows(src, keep);
+      if (spread(s) > 0.05) {
+        T = fitRigid(s, gatherRows(dst, keep));
+        res = residuals(T);
+      }
     }
   }
   rms = std::sqrt(res.squaredNorm() / std::max<Eigen::Index>(1, res.size()));
@@ -130,6 +147,13 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
     const int candidates = static_cast<int>(order.size());
     int count = std::max(options.minStable, static_cast<int>(std::lround(options.stableFraction * candidates)));
     count = std::clamp(count, std::min(3, candidates), candidates);
+    // Grow the set past `count` if the least-moving markers happen to lie on a line (a rigid fit needs spread).
+    auto rigPoints = [&](int n) {
+      Eigen::MatrixXd P(n, 3);
+      for (int k = 0; k < n; ++k) P.row(k) = rig.neutral.row(markerVertices[order[k]]);
+      return P;
+    };
+    while (count < candidates && spread(rigPoints(count)) < 0.1) ++count;
     out.stableMarkers.assign(order.begin(), order.begin() + count);
     std::sort(out.stableMarkers.begin(), out.stableMarkers.end());
   }
@@ -140,6 +164,8 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
   out.headMotion.assign(nf, Eigen::Isometry3d::Identity());
   out.stableRms.assign(nf, 0.0);
   Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+  // Residuals this small are measurement noise, not a moved marker.
+  const double floor = 1e-3 * rig.diagonal();
   for (int f = 0; f < nf; ++f) {
     Eigen::MatrixXd A = toRig(take.positions[f]);  // NaN rows stay NaN
     if (options.stabilize) {
@@ -149,7 +175,7 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
       Eigen::Isometry3d T = previous;
       if (use.size() >= 3) {
         double rms = 0;
-        T = robustRigid(gatherRows(A, use), gatherRows(reference, use), options.outlierFactor, rms);
+        T = robustRigid(gatherRows(A, use), gatherRows(reference, use), options.outlierFactor, floor, rms);
         out.stableRms[f] = rms;
       } else {
         ++out.framesWithoutStableFit;

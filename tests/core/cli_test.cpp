@@ -1,0 +1,308 @@
+// The `blendmap` command line end to end: a good run writes every output in its documented format; every kind of
+// bad input exits non-zero with a message naming the problem and leaves no output behind.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/pc2.h"
+#include "core/util/json.h"
+#include "support/test_support.h"
+#include "support/tiny_rig.h"
+
+namespace fs = std::filesystem;
+using blendmap::test::runCli;
+using blendmap::test::TempDir;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string firstLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string l;
+  std::getline(in, l);
+  return l;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    rig = blendmap::test::writeTinyRig(dir.str("rig"));
+    take = blendmap::test::writeTinyTake(dir.str("take.csv"));
+  }
+  // Runs a command that must fail: non-zero exit, `needle` in the message, and no output folder created.
+  void expectFailure(const std::string& args, const std::string& needle) {
+    const std::string out = dir.str("out-fail");
+    auto r = runCli(args + " --out '" + out + "'");
+    EXPECT_NE(r.exitCode, 0) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << "expected '" << needle << "' in:\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "a failed run left " << out << " behind";
+    // Nothing half-written beside it either (staging folders are hidden siblings).
+    for (const auto& e : fs::directory_iterator(dir.path()))
+      EXPECT_EQ(e.path().filename().string().find(".out-fail"), std::string::npos) << e.path();
+  }
+  std::string retarget(const std::string& extra = "") {
+    return "retarget --rig '" + rig + "' --take '" + take + "' " + extra;
+  }
+  TempDir dir{"blendmap-cli"};
+  std::string rig, take;
+};
+
+}  // namespace
+
+TEST_F(CliTest, RetargetWritesEveryOutputInItsFormat) {
+  const std::string out = dir.str("out");
+  auto r = runCli(retarget("--out '" + out + "'"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("label flips"), std::string::npos) << r.output;
+  EXPECT_EQ(firstLine(out + "/labels.csv"), "frame,marker,vertex,pose_a,pose_b,w0,wa,wb");
+  EXPECT_EQ(firstLine(out + "/curves.csv"), "frame,brow_L,brow_R,jawOpen,pucker,smile_L,smile_R");
+  // 40 frames x 25 markers rows plus the header.
+  std::ifstream labels(out + "/labels.csv");
+  int lines = 0;
+  for (std::string l; std::getline(labels, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 40 * 25);
+
+  // PC2 header, read byte by byte.
+  const std::string pc2 = slurp(out + "/mesh.pc2");
+  ASSERT_GE(pc2.size(), 32u);
+  EXPECT_EQ(pc2.substr(0, 12), std::string("POINTCACHE2\0", 12));
+  int32_t version, points, samples;
+  float start, rate;
+  std::memcpy(&version, pc2.data() + 12, 4);
+  std::memcpy(&points, pc2.data() + 16, 4);
+  std::memcpy(&start, pc2.data() + 20, 4);
+  std::memcpy(&rate, pc2.data() + 24, 4);
+  std::memcpy(&samples, pc2.data() + 28, 4);
+  EXPECT_EQ(version, 1);
+  EXPECT_EQ(points, 256);
+  EXPECT_EQ(samples, 40);
+  EXPECT_EQ(start, 0.0f);
+  EXPECT_EQ(rate, 1.0f);
+  EXPECT_EQ(pc2.size(), 32u + 40u * 256u * 12u);
+
+  auto report = blendmap::core::Json::parseFile(out + "/report.json");
+  for (const char* key : {"solver", "ks", "kt", "frames", "features", "labels", "metrics", "timings", "graph", "per_frame"})
+    EXPECT_TRUE(report.contains(key)) << key;
+  EXPECT_EQ(report.find("frames")->asNumber(), 40);
+  EXPECT_EQ(report.find("features")->asNumber(), 25);
+  EXPECT_EQ(report.find("labels")->asNumber(), 15);
+  for (const char* key : {"marker_rms", "label_flips", "edge_discontinuity", "poses_per_frame"})
+    EXPECT_TRUE(report.find("metrics")->contains(key)) << key;
+  for (const char* key : {"unary_ms_per_frame", "solve_ms_per_frame"})
+    EXPECT_TRUE(report.find("timings")->contains(key)) << key;
+  EXPECT_TRUE(report.find("graph")->contains("edges"));
+  ASSERT_EQ(report.find("per_frame")->size(), 40u);
+  for (const char* key : {"frame", "energy", "unary", "temporal", "spatial"})
+    EXPECT_TRUE(report.find("per_frame")->asArray()[5].contains(key)) << key;
+  // The clean take is reproduced closely (rig units; the blobs move markers by up to 1.5).
+  EXPECT_LT(report.find("metrics")->find("marker_rms")->asNumber(), 0.1);
+}
+
+TEST_F(CliTest, RerunReplacesOutputsAndKeepsOtherFiles) {
+  const std::string out = dir.str("out");
+  fs::create_directories(out);
+  { std::ofstream(out + "/notes.txt") << "mine"; }
+  ASSERT_EQ(runCli(retarget("--out '" + out + "'")).exitCode, 0);
+  ASSERT_EQ(runCli(retarget("--solver independent --out '" + out + "'")).exitCode, 0);
+  EXPECT_EQ(slurp(out + "/notes.txt"), "mine");
+  EXPECT_NE(slurp(out + "/report.json").find("\"independent\""), std::string::npos);
+}
+
+TEST_F(CliTest, FailedRunLeavesAnExistingOutputUntouched) {
+  const std::string out = dir.str("out");
+  ASSERT_EQ(runCli(retarget("--out '" + out + "'")).exitCode, 0);
+  const std::string before = slurp(out + "/report.json");
+  auto r = runCli("retarget --rig '" + rig + "' --take '" + dir.str("nope.csv") + "' --out '" + out + "'");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(slurp(out + "/report.json"), before);
+  EXPECT_EQ(blendmap::test::listFiles(out), (std::vector<std::string>{"curves.csv", "labels.csv", "mesh.pc2", "report.json"}));
+}
+
+TEST_F(CliTest, TruncatedObj) {
+  const std::string full = slurp(rig + "/smile_L.obj");
+  { std::ofstream(rig + "/smile_L.obj") << full.substr(0, full.size() / 3) << "v 1.0 2"; }
+  expectFailure(retarget(), "smile_L.obj");
+}
+
+TEST_F(CliTest, PoseWithOtherVertexCount) {
+  const std::string full = slurp(rig + "/brow_R.obj");
+  { std::ofstream(rig + "/brow_R.obj") << "v 0 0 0\n" << full; }
+  expectFailure(retarget(), "brow_R.obj");
+}
+
+TEST_F(CliTest, PoseWithOtherFaces) {
+  std::string full = slurp(rig + "/pucker.obj");
+  const size_t f = full.find("\nf ");
+  full.replace(f, 3, "\nf 3 ");  // first face gets an extra corner
+  { std::ofstream(rig + "/pucker.obj") << full; }
+  expectFailure(retarget(), "pucker.obj");
+}
+
+TEST_F(CliTest, RigWithoutNeutral) {
+  fs::rename(rig + "/Neutral.obj", rig + "/base.obj");
+  expectFailure(retarget(), "neutral");
+}
+
+TEST_F(CliTest, NanSample) {
+  { std::ofstream(take, std::ios::app) << "40,v15,nan,0,0\n"; }
+  expectFailure(retarget(), ":1002:");
+}
+
+TEST_F(CliTest, MalformedNumber) {
+  { std::ofstream(take, std::ios::app) << "40,v15,1.0,zero,0\n"; }
+  expectFailure(retarget(), "'zero' is not a number");
+}
+
+TEST_F(CliTest, UnknownMarkerWithoutMap) {
+  { std::ofstream(take, std::ios::app) << "3,nose_tip,0,0,4\n"; }
+  expectFailure(retarget(), "nose_tip");
+}
+
+TEST_F(CliTest, MarkerMissingFromMap) {
+  { std::ofstream(dir.str("map.csv")) << "marker,vertex\nv15,15\n"; }
+  { std::ofstream(take, std::ios::app) << "3,chin,0,0,4\n"; }
+  expectFailure(retarget("--map '" + dir.str("map.csv") + "'"), "chin");
+}
+
+TEST_F(CliTest, MapVertexOutsideRig) {
+  { std::ofstream(dir.str("map.csv")) << "marker,vertex\nv15,15\nv99,5000\n"; }
+  expectFailure(retarget("--map '" + dir.str("map.csv") + "'"), "map.csv:3");
+}
+
+TEST_F(CliTest, MarkerVertexOutsideRig) {
+  { std::ofstream(take, std::ios::app) << "3,v9999,0,0,4\n"; }
+  expectFailure(retarget(), "v9999");
+}
+
+TEST_F(CliTest, UnknownStableMarker) { expectFailure(retarget("--stable v17,v20,forehead"), "forehead"); }
+
+TEST_F(CliTest, NeutralFrameWithTooFewMarkers) {
+  // Frame 0 keeps only two markers.
+  std::ifstream in(take);
+  std::ostringstream kept;
+  std::string l;
+  int frame0 = 0;
+  while (std::getline(in, l)) {
+    if (l.rfind("0,", 0) == 0 && ++frame0 > 2) continue;
+    kept << l << "\n";
+  }
+  { std::ofstream(take) << kept.str(); }
+  expectFailure(retarget(), "neutral frame 0");
+}
+
+TEST_F(CliTest, EmptyTake) {
+  { std::ofstream(take) << "frame,marker,x,y,z\n"; }
+  expectFailure(retarget(), "no samples");
+  { std::ofstream(take) << ""; }
+  expectFailure(retarget(), "empty");
+}
+
+TEST_F(CliTest, WrongPaths) {
+  expectFailure("retarget --rig '" + dir.str("no-rig") + "' --take '" + take + "'", "no-rig");
+  expectFailure("retarget --rig '" + rig + "' --take '" + dir.str("no-take.csv") + "'", "no-take.csv");
+  expectFailure(retarget("--map '" + dir.str("no-map.csv") + "'"), "no-map.csv");
+  expectFailure(retarget("--truth '" + dir.str("no-truth.pc2") + "'"), "no-truth.pc2");
+  auto r = runCli(retarget("--out '" + dir.str("missing-parent/out") + "'"));
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("missing-parent"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, TruthOfAnotherRig) {
+  {
+    std::ofstream o(dir.str("truth.pc2"), std::ios::binary);
+    blendmap::core::Pc2Writer w(o, {10, 0.0f, 1.0f, 40});
+    for (int f = 0; f < 40; ++f) w.write(Eigen::MatrixXd::Zero(10, 3));
+  }
+  expectFailure(retarget("--truth '" + dir.str("truth.pc2") + "'"), "10 points");
+}
+
+TEST_F(CliTest, AbsurdParameters) {
+  expectFailure(retarget("--ks -1"), "--ks");
+  expectFailure(retarget("--kt abc"), "--kt must be a number");
+  expectFailure(retarget("--ks 1e12"), "--ks");
+  expectFailure(retarget("--max-sweeps 0"), "--max-sweeps");
+  expectFailure(retarget("--damping 1.5"), "--damping");
+  expectFailure(retarget("--holdout 1"), "--holdout");
+  expectFailure(retarget("--solver magic"), "magic");
+  expectFailure(retarget("--neutral-frame 12345"), "12345");
+  expectFailure(retarget("--graph ring"), "ring");
+  expectFailure(retarget("--frobnicate 3"), "unknown option --frobnicate");
+  expectFailure("retarget --take '" + take + "'", "missing --rig");
+}
+
+TEST_F(CliTest, SynthBadInput) {
+  const std::string curves = dir.str("curves.csv");
+  expectFailure("synth --rig '" + rig + "' --curves '" + curves + "'", "curves.csv");
+  { std::ofstream(curves) << "Timecode,BlendShapeCount,Frown\n00:00:00:01.000,1,0.5\n"; }
+  expectFailure("synth --rig '" + rig + "' --curves '" + curves + "'", "none of its channels");
+  { std::ofstream(curves) << "Timecode,BlendShapeCount,JawOpen\n00:00:00:01.000,1,0.5\n00:00:00:02.0\n"; }
+  expectFailure("synth --rig '" + rig + "' --curves '" + curves + "'", "curves.csv:3");
+  { std::ofstream(curves) << "Timecode,BlendShapeCount,JawOpen\n00:00:00:01.000,1,0.5\n00:00:00:02.000,1,0.7\n"; }
+  expectFailure("synth --rig '" + rig + "' --curves '" + curves + "' --markers 0", "--markers");
+  expectFailure("synth --rig '" + rig + "' --curves '" + curves + "' --occlusion 2", "--occlusion");
+  expectFailure("synth --rig '" + rig + "' --curves '" + curves + "' --markers 500", "500 markers");
+}
+
+TEST_F(CliTest, SynthThenRetargetRecoversTheTruth) {
+  const std::string curves = dir.str("curves.csv");
+  {
+    std::ofstream o(curves);
+    // Two poses whose weights stay inside the paper's simplex (wa + wb <= 1), so a pose set can represent them.
+    o << "Timecode,BlendShapeCount,JawOpen,SmileLeft,TongueOut\n";
+    for (int f = 0; f < 60; ++f)
+      o << "00:00:01:" << (f < 10 ? "0" : "") << f << ".000,3," << 0.3 + 0.3 * std::sin(f / 9.0) << ","
+        << 0.2 + 0.2 * std::cos(f / 7.0) << ",0.1\n";
+  }
+  const std::string s = dir.str("synth");
+  auto r = runCli("synth --rig '" + rig + "' --curves '" + curves + "' --out '" + s +
+                  "' --markers 30 --unit-scale 10 --head-motion --seed 3");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(blendmap::test::listFiles(s),
+            (std::vector<std::string>{"map.csv", "markers.csv", "truth.pc2", "truth_curves.csv"}));
+  EXPECT_NE(r.output.find("TongueOut"), std::string::npos) << "unmatched channels are listed\n" << r.output;
+  auto solve = [&](const std::string& solver) {
+    const std::string out = dir.str("out-" + solver);
+    auto rr = runCli("retarget --rig '" + rig + "' --take '" + s + "/markers.csv' --map '" + s + "/map.csv' --truth '" +
+                     s + "/truth.pc2' --solver " + solver + " --out '" + out + "'");
+    EXPECT_EQ(rr.exitCode, 0) << rr.output;
+    return blendmap::core::Json::parseFile(out + "/report.json");
+  };
+  // The independent solve is exact on noise-free data up to what stabilisation leaves: alignment undid the unit
+  // scale, the offset and the head motion.
+  auto report = solve("independent");
+  const auto* m = report.find("metrics");
+  ASSERT_TRUE(m->contains("dense_rms"));
+  ASSERT_TRUE(m->contains("jitter_ratio"));
+  EXPECT_NEAR(report.find("alignment")->find("scale")->asNumber(), 0.1, 1e-6);
+  EXPECT_LT(m->find("dense_rms")->asNumber(), 0.05 * m->find("dense_rms_do_nothing")->asNumber());
+  // BP trades some error for stable labels: the temporal term keeps a label until its error outweighs k_t per
+  // changed pose, so it is not exact, but it is far better than doing nothing.
+  report = solve("bp");
+  m = report.find("metrics");
+  EXPECT_LT(m->find("dense_rms")->asNumber(), 0.4 * m->find("dense_rms_do_nothing")->asNumber());
+}
+
+TEST(Cli, HelpListsCommandsAndOptions) {
+  auto r = runCli("--help");
+  EXPECT_EQ(r.exitCode, 0);
+  for (const char* c : {"retarget", "synth", "demo"}) EXPECT_NE(r.output.find(c), std::string::npos) << c;
+  r = runCli("retarget --help");
+  EXPECT_EQ(r.exitCode, 0);
+  for (const char* o : {"--rig", "--take", "--map", "--solver", "--ks", "--kt", "--neutral-frame", "--stable", "--truth",
+                        "--out"})
+    EXPECT_NE(r.output.find(o), std::string::npos) << o;
+  r = runCli("synth --help");
+  for (const char* o : {"--markers", "--noise", "--head-motion", "--occlusion", "--unit-scale", "--seed"})
+    EXPECT_NE(r.output.find(o), std::string::npos) << o;
+  r = runCli("frobnicate");
+  EXPECT_NE(r.exitCode, 0);
+}
