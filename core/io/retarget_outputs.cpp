@@ -74,6 +74,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   j.set("features", r.numFeatures());
   j.set("labels", r.labels().size());
   j.set("poses", r.rig().numPoses());
+  j.set("vertices", r.rig().numVertices());
   j.set("rig", r.rig().source);
   j.set("take", r.take().source);
   j.set("fps", r.take().fps);
