@@ -4,6 +4,8 @@
 #include <fstream>
 #include <vector>
 
+#include "core/take/take_c3d.h"
+#include "core/take/take_maya.h"
 #include "core/util/error.h"
 #include "core/util/text_file.h"
 
@@ -22,6 +24,19 @@ const std::vector<TakeReader>& readers() {
          return fileExtension(path) == "csv" || fileExtension(path) == "txt";
        },
        readTakeCsv},
+      {"Maya ASCII (.ma)",
+       [](const std::string& path, const std::string& head) {
+         return fileExtension(path) == "ma" || head.rfind("//Maya ASCII", 0) == 0;
+       },
+       [](const std::string& path, const TakeLoadOptions& options) { return readTakeMaya(path, options); }},
+      {"C3D",
+       [](const std::string& path, const std::string& head) {
+         // Header byte 1: first parameter block (2 or more, a control character, so text files do not match);
+         // byte 2: 0x50; the header alone is a full 512-byte block.
+         const auto block = head.empty() ? 0u : static_cast<unsigned char>(head[0]);
+         return fileExtension(path) == "c3d" || (head.size() >= 512 && block >= 2 && block < 32 && head[1] == 0x50);
+       },
+       [](const std::string& path, const TakeLoadOptions& options) { return readTakeC3d(path, options); }},
   };
   return list;
 }
