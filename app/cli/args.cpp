@@ -73,6 +73,26 @@ std::string Args::help() const {
   return out;
 }
 
+void Args::applyPreset(const std::string& path) {
+  const core::Json preset = core::Json::parseFile(path);
+  if (!preset.isObject()) throw Error(path + ": a preset is a JSON object of option names and values");
+  for (const auto& [key, value] : preset.asObject()) {
+    if (key == "description") continue;
+    const Option* opt = nullptr;
+    for (const auto& o : options_)
+      if (o.name == key) opt = &o;
+    if (!opt || key == "preset") throw Error(path + ": \"" + key + "\" is not an option of blendmap " + command_);
+    if (values_.count(key)) continue;  // the command line wins
+    if (opt->value.empty()) {
+      if (value.asBool(path + ": \"" + key + "\"")) values_[key] = "1";
+    } else if (value.isNumber()) {
+      values_[key] = value.dump(-1);
+    } else {
+      values_[key] = value.asString(path + ": \"" + key + "\"");
+    }
+  }
+}
+
 std::string Args::str(const std::string& name, const std::string& fallback) const {
   auto it = values_.find(name);
   return it == values_.end() ? fallback : it->second;

@@ -21,6 +21,9 @@ class Args {
   /// Parses argv[first..]; throws core::Error on anything unexpected. Returns false when --help was asked.
   bool parse(int argc, char** argv, int first);
   std::string help() const;
+  /// Fills options not given on the command line from a preset JSON object ({"ks": 0.2, "solver": "bp", ...}).
+  /// Unknown keys are an error naming the preset file.
+  void applyPreset(const std::string& path);
 
   bool has(const std::string& name) const { return values_.count(name) > 0; }
   std::string str(const std::string& name, const std::string& fallback = "") const;

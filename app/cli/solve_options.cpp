@@ -6,7 +6,8 @@
 namespace blendmap::app {
 
 void declareSolveOptions(Args& a) {
-  a.option("solver", "bp|independent", "bp: the paper's BP; independent: Pighin & Lewis baseline", "bp")
+  a.option("preset", "PATH", "JSON file of option values (e.g. assets/presets/paper.json); flags given win")
+      .option("solver", "bp|independent", "bp: the paper's BP; independent: Pighin & Lewis baseline", "bp")
       .option("ks", "X", "spatial smoothness weight k_s (normalised cost units)", "0.1")
       .option("kt", "Y", "temporal smoothness weight k_t", "0.1")
       .option("max-sweeps", "N", "cap on BP forward+backward sweeps per frame", "6")
@@ -29,8 +30,9 @@ void declareSolveOptions(Args& a) {
       .option("fps", "F", "frame rate when the take does not say", "60");
 }
 
-void readSolveOptions(const Args& a, core::RetargetJob& job) {
+void readSolveOptions(Args& a, core::RetargetJob& job) {
   using core::Error;
+  if (a.has("preset")) a.applyPreset(a.str("preset"));
   job.params.solver = core::parseSolverKind(a.str("solver", "bp"));
   job.params.ks = a.number("ks", 0.1, 0.0, 1e6);
   job.params.kt = a.number("kt", 0.1, 0.0, 1e6);

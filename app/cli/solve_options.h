@@ -8,7 +8,7 @@ namespace blendmap::app {
 
 /// Declares --solver, --ks, --kt, --max-sweeps, ... on `args`.
 void declareSolveOptions(Args& args);
-/// Reads them into the job's setup and params (validating ranges).
-void readSolveOptions(const Args& args, core::RetargetJob& job);
+/// Applies --preset (if given) and reads the options into the job's setup and params (validating ranges).
+void readSolveOptions(Args& args, core::RetargetJob& job);
 
 }  // namespace blendmap::app
