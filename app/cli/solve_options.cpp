@@ -7,9 +7,12 @@ namespace blendmap::app {
 
 void declareSolveOptions(Args& a) {
   a.option("preset", "PATH", "JSON file of option values (e.g. assets/presets/paper.json); flags given win")
-      .option("solver", "bp|independent", "bp: the paper's BP; independent: Pighin & Lewis baseline", "bp")
+      .option("solver", "bp|independent|global",
+              "bp: the paper's BP; independent: Pighin & Lewis baseline; global: bounded least squares, all poses",
+              "bp")
       .option("ks", "X", "spatial smoothness weight k_s (normalised cost units)", "0.1")
       .option("kt", "Y", "temporal smoothness weight k_t", "0.1")
+      .option("global-kt", "L", "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)", "0")
       .option("max-sweeps", "N", "cap on BP forward+backward sweeps per frame", "6")
       .option("tolerance", "T", "BP stops when no message changes by more than T", "1e-4")
       .option("damping", "D", "BP message damping in [0, 1)", "0")
@@ -36,6 +39,7 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   job.params.solver = core::parseSolverKind(a.str("solver", "bp"));
   job.params.ks = a.number("ks", 0.1, 0.0, 1e6);
   job.params.kt = a.number("kt", 0.1, 0.0, 1e6);
+  job.params.global.temporal = a.number("global-kt", 0.0, 0.0, 1e6);
   job.params.bp.maxSweeps = static_cast<int>(a.integer("max-sweeps", 6, 1, 10000));
   job.params.bp.tolerance = a.number("tolerance", 1e-4, 0.0, 1e6);
   job.params.bp.damping = a.number("damping", 0.0, 0.0, 0.999);

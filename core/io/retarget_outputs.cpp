@@ -19,6 +19,9 @@ std::string labelsCsvText(const Retargeter& r, const TakeSolution& solution) {
   const auto& take = r.take();
   const auto& L = r.labels();
   std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb\n";
+  if (solution.params.solver == SolverKind::Global)
+    // The global solve has no pose sets: one weight per pose for the whole face, written to curves.csv.
+    return "# solver global: no pose sets; the per-frame pose weights are curves.csv\n" + out;
   out.reserve(static_cast<size_t>(r.numFrames()) * r.numFeatures() * 64);
   char buf[64];
   for (int f = 0; f < r.numFrames(); ++f) {
@@ -83,6 +86,8 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   metrics.set("label_flips", num(m.labelFlips));
   metrics.set("edge_discontinuity", num(m.edgeDiscontinuity));
   metrics.set("poses_per_frame", num(m.posesPerFrame));
+  metrics.set("active_poses_per_frame", num(m.activePosesPerFrame));
+  metrics.set("active_pose_weight", kActivePoseWeight);
   if (std::isfinite(m.heldoutMarkerRms)) metrics.set("heldout_marker_rms", m.heldoutMarkerRms);
   if (m.hasTruth()) {
     metrics.set("dense_rms", num(m.denseRms));
@@ -125,6 +130,18 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
     bp.set("converged_fraction", nf ? static_cast<double>(converged) / nf : 0.0);
     j.set("bp", bp);
   }
+  if (s.params.solver == SolverKind::Global) {
+    Json g = Json::object();
+    double iterations = 0;
+    int converged = 0;
+    for (const auto& f : s.frames) iterations += f.stats.sweeps, converged += f.stats.converged;
+    g.set("temporal", s.params.global.temporal);
+    g.set("lower", s.params.global.lower);
+    g.set("upper", s.params.global.upper);
+    g.set("mean_iterations", nf ? iterations / nf : 0.0);
+    g.set("converged_fraction", nf ? static_cast<double>(converged) / nf : 0.0);
+    j.set("global", g);
+  }
   Json perFrame = Json::array();
   for (int f = 0; f < nf; ++f) {
     const auto& e = s.frames[f].energy;
@@ -136,6 +153,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
     pf.set("spatial", e.spatial);
     if (f < static_cast<int>(m.frameFlips.size())) pf.set("flips", m.frameFlips[f]);
     if (f < static_cast<int>(m.framePoses.size())) pf.set("poses", m.framePoses[f]);
+    if (f < static_cast<int>(m.frameActivePoses.size())) pf.set("active_poses", m.frameActivePoses[f]);
     if (f < static_cast<int>(m.frameMarkerRms.size())) pf.set("marker_rms", num(m.frameMarkerRms[f]));
     if (f < static_cast<int>(m.frameDenseRms.size())) pf.set("dense_rms", num(m.frameDenseRms[f]));
     perFrame.push(pf);
@@ -165,9 +183,15 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
            fmt("%.5g", m.denseRmsDoNothing) + ", ratio " + fmt("%.3f", m.denseRms / m.denseRmsDoNothing) + ")\n";
     out += "  jitter ratio        " + fmt("%.3f", m.jitterRatio) + "\n";
   }
-  out += "  label flips         " + fmt("%.4f", m.labelFlips) + " per feature per frame\n";
-  out += "  edge discontinuity  " + fmt("%.4f", m.edgeDiscontinuity) + "\n";
-  out += "  poses per frame     " + fmt("%.2f", m.posesPerFrame) + "\n";
+  if (std::isfinite(m.labelFlips)) {
+    out += "  label flips         " + fmt("%.4f", m.labelFlips) + " per feature per frame\n";
+    out += "  edge discontinuity  " + fmt("%.4f", m.edgeDiscontinuity) + "\n";
+    out += "  poses per frame     " + fmt("%.2f", m.posesPerFrame) + "\n";
+  } else {
+    out += "  label flips         - (no pose sets: global solve)\n";
+  }
+  out += "  active poses        " + fmt("%.2f", m.activePosesPerFrame) + " per frame (weight > " +
+         fmt("%g", kActivePoseWeight) + ")\n";
   out += "  time per frame      unary " + fmt("%.2f", nf ? t.unaryMs / nf : 0.0) + " ms, solve " +
          fmt("%.2f", nf ? t.solveMs / nf : 0.0) + " ms, blend " + fmt("%.2f", nf ? t.blendMs / nf : 0.0) +
          " ms (load " + fmt("%.0f", t.loadMs) + " ms, setup " + fmt("%.0f", t.setupMs) + " ms)\n";

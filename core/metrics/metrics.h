@@ -8,6 +8,8 @@
 //  label flips         fraction of (feature, frame > first) whose label differs from the previous frame's
 //  edge discontinuity  fraction of graph edges whose two labels differ, averaged over frames
 //  poses per frame     distinct non-neutral poses in any feature's label, averaged over frames
+//  active poses        distinct poses whose weight exceeds kActivePoseWeight (0.01) in some feature (local solvers)
+//                      or globally (global solver), averaged over frames: the one pose count all solvers share
 //  jitter ratio        sum |x(f+1) - 2x(f) + x(f-1)| over moving vertices and frames, output over truth
 
 #include <Eigen/Core>
@@ -19,6 +21,9 @@
 
 namespace blendmap::core {
 
+/// A pose is "active" in a frame when its weight exceeds this somewhere.
+constexpr double kActivePoseWeight = 0.01;
+
 struct TakeMetrics {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   double markerRms = kNone;
@@ -26,6 +31,7 @@ struct TakeMetrics {
   double labelFlips = kNone;
   double edgeDiscontinuity = kNone;
   double posesPerFrame = kNone;
+  double activePosesPerFrame = kNone;  ///< poses with weight > kActivePoseWeight, averaged over frames
   double denseRms = kNone;
   double denseRmsDoNothing = kNone;
   double jitterRatio = kNone;
@@ -33,6 +39,7 @@ struct TakeMetrics {
   std::vector<double> frameDenseRms;   ///< per frame (empty without truth)
   std::vector<int> frameFlips;         ///< per frame: features whose label changed from the previous frame
   std::vector<int> framePoses;         ///< per frame: distinct poses used
+  std::vector<int> frameActivePoses;   ///< per frame: poses with weight > kActivePoseWeight
   bool hasTruth() const { return !frameDenseRms.empty(); }
 };
 

@@ -28,21 +28,42 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
   ev.curves.setZero(nf, rig.numPoses());
   std::vector<std::vector<int>> labels;
   labels.reserve(nf);
+  const bool global = solution.params.solver == SolverKind::Global;
+  const int np = rig.numPoses();
+  std::vector<char> active(np);
+  double activeSum = 0.0;
+  ev.metrics.frameActivePoses.assign(nf, 0);
   Eigen::MatrixXd mesh;
   double ms = 0.0;
   for (int f = 0; f < nf; ++f) {
     const FrameSolution& fs = solution.frames[f];
     if (!fs.solved) throw Error("internal: evaluating a take with unsolved frames");
     auto t0 = std::chrono::steady_clock::now();
-    r.blender().blend(r.labels(), fs.weights, mesh);
+    r.blendFrame(fs, mesh);
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     acc.addFrame(mesh, r.targetPositions(f), r.markerVertices(), heldOut, truth ? &(*truth)[f] : nullptr);
-    ev.curves.row(f) = r.blender().meanPoseWeights(r.labels(), fs.weights).transpose();
-    labels.push_back(fs.weights.labels);
+    ev.curves.row(f) = r.poseCurves(fs).transpose();
+    std::fill(active.begin(), active.end(), 0);
+    if (fs.globalWeights.size() == np) {
+      for (int p = 0; p < np; ++p) active[p] = fs.globalWeights[p] > kActivePoseWeight;
+    } else {
+      for (size_t i = 0; i < fs.weights.labels.size(); ++i) {
+        const int l = fs.weights.labels[i];
+        if (fs.weights.wa[i] > kActivePoseWeight) active[r.labels().poseA(l)] = 1;
+        if (fs.weights.wb[i] > kActivePoseWeight) active[r.labels().poseB(l)] = 1;
+      }
+    }
+    int count = 0;
+    for (char a : active) count += a;
+    ev.metrics.frameActivePoses[f] = count;
+    activeSum += count;
+    if (!global) labels.push_back(fs.weights.labels);
     if (onMesh) onMesh(f, mesh);
   }
   acc.finish(ev.metrics);
-  labelMetrics(labels, r.graph(), r.labels(), ev.metrics);
+  // Labels, flips and pose sets do not apply to the global solve: those metrics stay kNone.
+  if (!global) labelMetrics(labels, r.graph(), r.labels(), ev.metrics);
+  ev.metrics.activePosesPerFrame = nf ? activeSum / nf : TakeMetrics::kNone;
   ev.blendMs = ms;
   return ev;
 }

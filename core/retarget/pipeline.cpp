@@ -116,7 +116,7 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
 
   ProgressVisitor unaryProgress(job.progress, 0.4, 0.6, "unary costs");
   t0 = Clock::now();
-  retargeter.precompute(&unaryProgress);
+  if (job.params.solver != SolverKind::Global) retargeter.precompute(&unaryProgress);  // global needs no unaries
   result.timings.unaryMs = msSince(t0);
   ProgressVisitor solveProgress(job.progress, 0.6, 0.85, "solving");
   retargeter.solve(job.params, result.solution, &solveProgress);

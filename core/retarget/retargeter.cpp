@@ -21,6 +21,7 @@ std::string solverName(SolverKind kind) {
   switch (kind) {
     case SolverKind::Independent: return "independent";
     case SolverKind::Bp: return "bp";
+    case SolverKind::Global: return "global";
   }
   return "?";
 }
@@ -28,7 +29,8 @@ std::string solverName(SolverKind kind) {
 SolverKind parseSolverKind(const std::string& name) {
   if (name == "bp") return SolverKind::Bp;
   if (name == "independent") return SolverKind::Independent;
-  throw Error("unknown solver '" + name + "' (use bp or independent)");
+  if (name == "global") return SolverKind::Global;
+  throw Error("unknown solver '" + name + "' (use bp, independent or global)");
 }
 
 int TakeSolution::numSolved() const {
@@ -63,6 +65,7 @@ Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> marker
   graph_ = buildFeatureGraph(rig, topology_, featureVertices_, setup.graph);
   costs_ = std::make_unique<PatchCostModel>(rig, featureVertices_, graph_, setup.cost);
   blender_ = std::make_unique<Blender>(rig, topology_, featureVertices_, setup.blend);
+  global_ = std::make_unique<GlobalSolver>(rig, featureVertices_, costs_->sigma2());
   cache_.resize(take.numFrames());
 }
 
@@ -176,6 +179,7 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
   if (!(params.ks >= 0.0) || !(params.kt >= 0.0) || !std::isfinite(params.ks) || !std::isfinite(params.kt))
     throw Error("k_s and k_t must be finite and non-negative (got " + std::to_string(params.ks) + ", " +
                 std::to_string(params.kt) + ")");
+  if (params.solver == SolverKind::Global) return solveGlobalFrame(frame, previous, params);
   auto costs = frameCosts(frame);
   FrameSolution out;
   static const std::vector<int> none;
@@ -205,9 +209,11 @@ void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisito
   out.solveMs = 0.0;
   std::unique_ptr<BpSolver> bp = makeBpSolver(params.bp);
   for (int f = 0; f < numFrames(); ++f) {
-    const double unaryBefore = unaryMsTotal();
-    frameCosts(f);
-    out.unaryMs += unaryMsTotal() - unaryBefore;
+    if (params.solver != SolverKind::Global) {  // the global solve needs no unary costs
+      const double unaryBefore = unaryMsTotal();
+      frameCosts(f);
+      out.unaryMs += unaryMsTotal() - unaryBefore;
+    }
     auto t0 = Clock::now();
     out.frames[f] = solveFrame(f, f > 0 ? &out.frames[f - 1] : nullptr, params, bp.get(), visitor);
     out.solveMs += msSince(t0);
@@ -223,7 +229,62 @@ TakeSolution Retargeter::solve(const SolveParams& params, SolveVisitor* visitor)
 
 Eigen::MatrixXd Retargeter::blendFrame(const FrameSolution& frame) const {
   Eigen::MatrixXd out;
+  blendFrame(frame, out);
+  return out;
+}
+
+void Retargeter::blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) const {
+  if (frame.globalWeights.size() > 0) {
+    out = rig_.evaluate(frame.globalWeights);
+    return;
+  }
   blender_->blend(labels(), frame.weights, out);
+}
+
+Eigen::VectorXd Retargeter::poseCurves(const FrameSolution& frame) const {
+  if (frame.globalWeights.size() > 0) return frame.globalWeights;
+  return blender_->meanPoseWeights(labels(), frame.weights);
+}
+
+FrameSolution Retargeter::solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const {
+  FrameSolution out;
+  const Eigen::VectorXd* prev =
+      previous && previous->solved && previous->globalWeights.size() == rig_.numPoses() ? &previous->globalWeights
+                                                                                         : nullptr;
+  Eigen::VectorXd w;
+  if (prev) w = *prev;
+  double data = 0.0, temporal = 0.0;
+  const BoundedQpStats qp = global_->solveFrame(featureDisplacements(frame), prev, params.global, w, &data, &temporal);
+  out.globalWeights = w;
+  out.stats.sweeps = qp.iterations;
+  out.stats.converged = qp.converged;
+  out.energy.unary = data;
+  out.energy.temporal = temporal;
+  // Each feature's two most contributing poses, for displays that show pose pairs.
+  const int nf = numFeatures(), np = rig_.numPoses();
+  out.weights.labels.resize(nf);
+  out.weights.wa.resize(nf);
+  out.weights.wb.resize(nf);
+  for (int i = 0; i < nf; ++i) {
+    const int v = featureVertices_[i];
+    int best = 0, second = 1;
+    double cBest = -1.0, cSecond = -1.0;
+    for (int p = 0; p < np; ++p) {
+      const double c = w[p] * rig_.deltas[p].row(v).norm();
+      if (c > cBest) {
+        second = best, cSecond = cBest;
+        best = p, cBest = c;
+      } else if (c > cSecond) {
+        second = p, cSecond = c;
+      }
+    }
+    if (best == second) second = best == 0 ? 1 : 0;
+    const int a = std::min(best, second), b = std::max(best, second);
+    out.weights.labels[i] = labels().index(a, b);
+    out.weights.wa[i] = static_cast<float>(w[a]);
+    out.weights.wb[i] = static_cast<float>(w[b]);
+  }
+  out.solved = true;
   return out;
 }
 

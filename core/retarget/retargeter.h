@@ -19,6 +19,7 @@
 #include "core/cost/patch_costs.h"
 #include "core/graph/feature_graph.h"
 #include "core/graph/mesh_topology.h"
+#include "core/retarget/global_solver.h"
 #include "core/rig/rig.h"
 #include "core/solve/bp_solver.h"
 #include "core/solve/energy.h"
@@ -30,6 +31,7 @@ namespace blendmap::core {
 enum class SolverKind {
   Independent,  ///< Pighin & Lewis 2006: each feature's best pose set alone
   Bp,           ///< Ma, Fyffe & Debevec 2008: causal loopy BP with spatial and temporal Hamming costs
+  Global,       ///< global bounded least squares: one weight in [0, 1] per pose for the whole face (global_solver.h)
 };
 std::string solverName(SolverKind kind);
 SolverKind parseSolverKind(const std::string& name);
@@ -54,11 +56,19 @@ struct SolveParams {
   double ks = 0.1;  ///< spatial smoothness weight k_s (normalised cost units)
   double kt = 0.1;  ///< temporal smoothness weight k_t
   BpOptions bp;     ///< sweeps, tolerance, damping, warm start
+  GlobalSolveOptions global;  ///< SolverKind::Global: temporal weight, bounds, active-pose threshold
 };
 
 /// One frame's result: labels and weights per feature, the energy reached and BP statistics.
+///
+/// SolverKind::Global fills `globalWeights` (one weight per pose for the whole face; the mesh is Rig::evaluate of
+/// it). So that displays of pose pairs keep working, its `weights` then hold each feature's two most contributing
+/// poses (largest w_p |delta_p(v_i)|) and their global weights; blending, curves and metrics use `globalWeights`.
+/// For Global, `stats.sweeps` counts active-set iterations and `energy` holds the data term (unary) and lambda_t
+/// term (temporal).
 struct FrameSolution {
   FeatureWeights weights;
+  Eigen::VectorXd globalWeights;  ///< P weights (SolverKind::Global), empty otherwise
   EnergyTerms energy;
   BpFrameStats stats;
   bool solved = false;
@@ -128,9 +138,16 @@ class Retargeter {
 
   /// The blended mesh of one solved frame (#V by 3).
   Eigen::MatrixXd blendFrame(const FrameSolution& frame) const;
+  void blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) const;
+  /// Each pose's weight for one solved frame (P): the global weights, or the blended W_p averaged over the moving
+  /// vertices (Blender::meanPoseWeights) for local solvers. What curves.csv holds.
+  Eigen::VectorXd poseCurves(const FrameSolution& frame) const;
+  /// The global solver over this Retargeter's features.
+  const GlobalSolver& globalSolver() const { return *global_; }
 
  private:
   void computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous, FrameSolution& out) const;
+  FrameSolution solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const;
   const Rig& rig_;
   const Take& take_;
   RetargetSetup setup_;
@@ -142,6 +159,7 @@ class Retargeter {
   FeatureGraph graph_;
   std::unique_ptr<PatchCostModel> costs_;
   std::unique_ptr<Blender> blender_;
+  std::unique_ptr<GlobalSolver> global_;
 
   mutable std::mutex cacheMutex_;
   std::vector<std::shared_ptr<const FrameCosts>> cache_;
