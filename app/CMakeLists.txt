@@ -2,3 +2,8 @@
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(blendmap ${CLI_SOURCES})
 target_link_libraries(blendmap PRIVATE blendmap::core)
+
+# The interactive studio (GLFW + Dear ImGui + OpenGL 3.3), issue #3.
+if(BLENDMAP_BUILD_STUDIO)
+  add_subdirectory(studio)
+endif()

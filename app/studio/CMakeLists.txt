@@ -1,0 +1,18 @@
+# blendmap-studio: the interactive viewer and editor (issue #3).
+#   blendmap_studio_logic  everything but the window: documents, solve scheduling, colourings, legends, picking,
+#                          sessions, export (testable without GL: tests/studio/)
+#   blendmap-studio        main.cpp + studio_window.cpp: GLFW, Dear ImGui's GLFW/OpenGL3 backends, the GlRenderer
+find_package(glfw3 3.3 REQUIRED)
+find_package(OpenGL REQUIRED)
+
+set(STUDIO_WINDOW_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/studio_window.cpp)
+file(GLOB STUDIO_LOGIC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM STUDIO_LOGIC_SOURCES ${STUDIO_WINDOW_SOURCES})
+
+add_library(blendmap_studio_logic STATIC ${STUDIO_LOGIC_SOURCES})
+add_library(blendmap::studio_logic ALIAS blendmap_studio_logic)
+target_include_directories(blendmap_studio_logic PUBLIC ${BLENDMAP_ROOT})
+target_link_libraries(blendmap_studio_logic PUBLIC blendmap::ui blendmap::render blendmap::core)
+
+add_executable(blendmap-studio ${STUDIO_WINDOW_SOURCES})
+target_link_libraries(blendmap-studio PRIVATE blendmap::studio_logic glfw OpenGL::GL ${CMAKE_DL_LIBS})

@@ -1,0 +1,98 @@
+#pragma once
+// What the studio works on: a rig, a take, its marker map, an optional truth cache, and the Retargeter built on
+// them. A Document is built whole on a worker thread (DocumentLoader) so loading ICT-FaceKit never freezes the
+// window, and it stays put in memory (the Retargeter refers to its rig and take), so it is only handled through
+// std::unique_ptr.
+
+#include <Eigen/Core>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/retarget/retargeter.h"
+#include "core/rig/rig.h"
+#include "core/take/marker_map.h"
+#include "core/take/take.h"
+
+namespace blendmap::studio {
+
+/// Where a document comes from: the embedded default, or files.
+struct DocumentSource {
+  bool demo = true;   ///< the embedded default scene (core/demo/demo_scene.h); the paths are ignored
+  std::string rig;    ///< rig folder or rig.json
+  std::string take;   ///< marker take (CSV, TRC, C3D, Maya ASCII)
+  std::string map;    ///< marker map CSV (empty: markers named v<index>)
+  std::string truth;  ///< optional truth PC2 of the same take
+  double fps = 60.0;  ///< frame rate when the take does not say
+  bool operator==(const DocumentSource& o) const {
+    return demo == o.demo && rig == o.rig && take == o.take && map == o.map && truth == o.truth && fps == o.fps;
+  }
+  /// A short name for titles: "embedded default" or the take's file name.
+  std::string displayName() const;
+};
+
+struct Document {
+  DocumentSource source;
+  core::Rig rig;
+  core::Take take;
+  core::MarkerMap map;
+  std::vector<int> markerVertices;     ///< rig vertex of each take marker
+  std::vector<Eigen::MatrixXd> truth;  ///< per frame, #V by 3 (empty: no truth)
+  std::unique_ptr<core::Retargeter> retargeter;
+  std::vector<int> owner;           ///< per vertex: the feature that owns it (Blender::dominantFeature)
+  std::vector<int> faceVertices;    ///< the moving vertices: "the face" for legends and coverage
+  std::vector<char> isFace;         ///< per vertex: 1 when in faceVertices
+  std::vector<uint32_t> triangles;  ///< the rig's polygons fan-triangulated
+  std::vector<uint32_t> edges;      ///< the rig's polygon edges (wireframe)
+  Eigen::Vector3f center = Eigen::Vector3f::Zero();  ///< centre of the face's bounding box, rig units
+  float radius = 10.0f;                              ///< half its diagonal, rig units
+  double loadSeconds = 0.0;
+
+  Document() = default;
+  Document(const Document&) = delete;
+  Document& operator=(const Document&) = delete;
+  int numFrames() const { return take.numFrames(); }
+  int numFeatures() const { return retargeter->numFeatures(); }
+  const core::LabelSet& labels() const { return retargeter->labels(); }
+};
+
+/// Progress 0..1 with a stage name; return false to cancel.
+using LoadProgress = std::function<bool(double, const std::string&)>;
+
+/// Loads and sets up a document on the calling thread. Throws core::Error with a message naming the file.
+std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core::RetargetSetup& setup,
+                                       const LoadProgress& progress = {});
+
+/// Loads a document on a worker thread; the UI polls it each frame.
+class DocumentLoader {
+ public:
+  enum class State { Idle, Running, Done, Failed };
+  ~DocumentLoader();
+  /// Starts loading (cancelling a load in flight).
+  void start(const DocumentSource& source, const core::RetargetSetup& setup);
+  State state() const { return state_.load(); }
+  double progress() const { return progress_.load(); }
+  std::string stage() const;
+  /// The loaded document once state() is Done (then Idle again).
+  std::unique_ptr<Document> take();
+  /// The error once state() is Failed (then Idle again).
+  std::string takeError();
+  void cancel();
+  /// Blocks until the load in flight ends.
+  void wait();
+
+ private:
+  std::thread thread_;
+  std::atomic<State> state_{State::Idle};
+  std::atomic<double> progress_{0.0};
+  std::atomic<bool> cancel_{false};
+  mutable std::mutex mutex_;
+  std::string stage_, error_;
+  std::unique_ptr<Document> result_;
+};
+
+}  // namespace blendmap::studio

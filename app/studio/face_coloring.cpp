@@ -1,0 +1,124 @@
+#include "app/studio/face_coloring.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace blendmap::studio {
+
+namespace {
+void setRow(render::Points3f& c, int v, const Eigen::Vector3f& rgb) {
+  c.row(v) = rgb.transpose();
+}
+
+ui::ColorBar makeBar(const std::string& title, double lo, double hi, Eigen::Vector3f (*map)(float)) {
+  ui::ColorBar bar;
+  bar.visible = true;
+  bar.title = title;
+  bar.min = lo;
+  bar.max = hi;
+  for (int k = 0; k <= 32; ++k) {
+    const Eigen::Vector3f c = map(k / 32.0f);
+    bar.colors.push_back({c.x(), c.y(), c.z()});
+  }
+  return bar;
+}
+}  // namespace
+
+ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, PoseSetPalette& palette) {
+  const Document& doc = *in.doc;
+  const core::FrameSolution& sol = *in.solution;
+  const core::LabelSet& labels = doc.labels();
+  const int nv = doc.rig.numVertices();
+  ColoringResult out;
+  out.colors.resize(nv, 3);
+  const Eigen::Vector3f skin = skinColor();
+  for (int v = 0; v < nv; ++v) setRow(out.colors, v, skin);
+
+  switch (coloring.kind) {
+    case ui::ColoringKind::Plain:
+      break;
+    case ui::ColoringKind::PoseSet: {
+      out.categorical = true;
+      for (int v = 0; v < nv; ++v) {
+        const int i = doc.owner[v];
+        if (i >= 0 && doc.isFace[v]) setRow(out.colors, v, palette.color(sol.weights.labels[i]));
+      }
+      break;
+    }
+    case ui::ColoringKind::Flips: {
+      out.categorical = true;
+      const Eigen::Vector3f same(0.55f, 0.57f, 0.62f), changed(0.92f, 0.16f, 0.12f), first(0.45f, 0.55f, 0.75f);
+      for (int v = 0; v < nv; ++v) {
+        const int i = doc.owner[v];
+        if (i < 0 || !doc.isFace[v]) continue;
+        if (!in.previous || !in.previous->solved)
+          setRow(out.colors, v, first);
+        else
+          setRow(out.colors, v, in.previous->weights.labels[i] != sol.weights.labels[i] ? changed : same);
+      }
+      break;
+    }
+    case ui::ColoringKind::Weight: {
+      const int pose = doc.rig.poseIndex(coloring.pose);
+      if (pose < 0) break;
+      const Eigen::VectorXf field = doc.retargeter->blender().poseWeightField(labels, sol.weights, pose);
+      for (int v = 0; v < nv; ++v) setRow(out.colors, v, viridis(field[v]));
+      out.bar = makeBar("W(" + coloring.pose + ")", 0.0, 1.0, viridis);
+      break;
+    }
+    case ui::ColoringKind::Error: {
+      const double scale = std::max(in.errorScale, 1e-12);
+      const bool dense = in.mesh && !doc.truth.empty() && in.frame < static_cast<int>(doc.truth.size());
+      if (dense) {
+        const Eigen::MatrixXd& truth = doc.truth[in.frame];
+        for (int v = 0; v < nv; ++v) {
+          const Eigen::Vector3d d = in.mesh->row(v).cast<double>().transpose() - truth.row(v).transpose();
+          setRow(out.colors, v, errorRamp(static_cast<float>(d.norm() / scale)));
+        }
+        out.bar = makeBar("error vs truth (rig units)", 0.0, scale, errorRamp);
+      } else if (in.stats && in.stats->featureError.size() == doc.numFeatures()) {
+        for (int v = 0; v < nv; ++v) {
+          const int i = doc.owner[v];
+          if (i < 0 || !doc.isFace[v]) continue;
+          const float e = in.stats->featureError[i];
+          if (std::isfinite(e)) setRow(out.colors, v, errorRamp(static_cast<float>(e / scale)));
+        }
+        out.bar = makeBar("marker error (rig units)", 0.0, scale, errorRamp);
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
+                                           PoseSetPalette& palette) {
+  const core::LabelSet& labels = doc.labels();
+  std::unordered_map<int, ui::LegendEntry> entries;
+  for (int v : doc.faceVertices) {
+    const int i = doc.owner[v];
+    if (i < 0) continue;
+    entries[solution.weights.labels[i]].coverage += 1.0;
+  }
+  for (int i = 0; i < doc.numFeatures(); ++i) entries[solution.weights.labels[i]].features += 1;
+  std::vector<ui::LegendEntry> out;
+  const double total = std::max<size_t>(1, doc.faceVertices.size());
+  for (auto& [label, e] : entries) {
+    e.label = label;
+    e.coverage /= total;
+    e.poseA = doc.rig.poseNames[labels.poseA(label)];
+    e.poseB = doc.rig.poseNames[labels.poseB(label)];
+    out.push_back(e);
+  }
+  std::sort(out.begin(), out.end(), [](const ui::LegendEntry& a, const ui::LegendEntry& b) {
+    return a.coverage != b.coverage ? a.coverage > b.coverage : a.label < b.label;
+  });
+  for (auto& e : out) {
+    const Eigen::Vector3f c = palette.color(e.label);
+    e.color = {c.x(), c.y(), c.z()};
+  }
+  return out;
+}
+
+}  // namespace blendmap::studio

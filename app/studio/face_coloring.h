@@ -1,0 +1,43 @@
+#pragma once
+// Per-vertex colours of the face for each colouring (ui::ColoringKind), the pose-set legend and the colour bar.
+//
+// Every vertex is owned by the feature with the largest blending weight there (Document::owner); categorical
+// colourings (pose sets, label changes) colour a vertex by its owner, and only on the face (the rig's moving
+// vertices), the rest of the head staying skin grey. Legend coverage is the fraction of the face's vertices whose
+// owner uses the set.
+
+#include <vector>
+
+#include "app/studio/color_maps.h"
+#include "app/studio/document.h"
+#include "app/studio/solve_scheduler.h"
+#include "render/mesh_data.h"
+#include "ui/studio_model.h"
+#include "ui/ui_state.h"
+
+namespace blendmap::studio {
+
+struct ColoringInputs {
+  const Document* doc = nullptr;
+  const core::FrameSolution* solution = nullptr;
+  const core::FrameSolution* previous = nullptr;  ///< the previous frame (label changes), may be null
+  const FrameStats* stats = nullptr;              ///< feature errors, may be null
+  const render::Points3f* mesh = nullptr;         ///< the blended mesh (#V by 3), for errors against the truth
+  int frame = 0;
+  double errorScale = 0.1;  ///< rig units shown in the hottest colour
+};
+
+struct ColoringResult {
+  render::Points3f colors;  ///< #V by 3
+  bool categorical = false;
+  ui::ColorBar bar;
+};
+
+/// Colours the face. Pose-set colours come from (and are added to) `palette`.
+ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, PoseSetPalette& palette);
+
+/// The pose sets over the face with their coverage, largest first; colours from `palette`.
+std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
+                                           PoseSetPalette& palette);
+
+}  // namespace blendmap::studio

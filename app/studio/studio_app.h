@@ -1,0 +1,168 @@
+#pragma once
+// The studio's logic, with no window: documents, the solve scheduler, playback, colourings, legends, picking,
+// sessions, autosave and export. It implements ui::Actions, which the panels call, and keeps the plain state the
+// panels edit (ViewState, PlaybackState, the parameters, the camera) plus the ui::StudioModel they display. The
+// window code (studio_window.cpp) owns GLFW, ImGui and the GlRenderer, calls update() once a frame, draws the panels
+// and then each viewport's content(); tests drive the same object with a NullRenderer or none at all.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/studio/color_maps.h"
+#include "app/studio/document.h"
+#include "app/studio/export_job.h"
+#include "app/studio/session.h"
+#include "app/studio/solve_scheduler.h"
+#include "core/util/json.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "ui/actions.h"
+#include "ui/studio_model.h"
+#include "ui/ui_state.h"
+
+namespace blendmap::studio {
+
+struct StudioOptions {
+  DocumentSource source;          ///< opened at start (the embedded default unless files are given)
+  std::string sessionPath;        ///< opened at start instead of `source` when not empty
+  core::SolveParams params;       ///< initial parameters
+  ui::ViewState view;             ///< initial view
+  int frame = 0;                  ///< initial frame
+  bool persistent = true;         ///< remember recent files and autosave (off for screenshots and tests)
+  std::string configDir;          ///< where recent files and the autosave go (empty: session.h's configDir())
+  double autosaveSeconds = 60.0;  ///< autosave period while there are unsaved changes
+  SchedulerOptions scheduler;     ///< background solving
+  core::RetargetSetup setup;      ///< alignment, graph, cost and blend options of every document
+  bool synchronousLoad = false;   ///< load documents on the calling thread (tests)
+};
+
+/// One viewport's geometry, kept between frames; rebuilt only when what it shows changed.
+struct ViewSlot {
+  bool baseline = false;  ///< shows the independent baseline
+  render::MeshData mesh;
+  render::PointLayer targets, reconstructed;
+  render::LineLayer errors;
+  render::Points3f markerPositions;  ///< target markers (#M by 3, NaN missing), for picking
+  bool hasSolution = false;
+  // What the geometry and colours were built from.
+  const Document* builtDoc = nullptr;
+  int builtFrame = -1;
+  uint64_t builtRevision = 0;
+  uint64_t builtColoring = 0;
+  SolvedFrame current;           ///< the shown frame's solution and statistics
+  core::FrameSolution previous;  ///< frame - 1 (for label changes)
+  ui::ColorBar bar;
+  bool categorical = false;
+};
+
+class StudioApp : public ui::Actions {
+ public:
+  explicit StudioApp(StudioOptions options);
+  ~StudioApp() override;
+
+  /// Once per UI frame, before the panels are drawn. `now` is in seconds on a steady clock.
+  void update(double now);
+
+  // The plain state the panels edit in place.
+  ui::ViewState& view() { return view_; }
+  ui::PlaybackState& playback() { return playback_; }
+  core::SolveParams& editParams() { return editParams_; }
+  render::OrbitCamera& camera() { return camera_; }
+  const ui::StudioModel& model() const { return model_; }
+  ui::StudioModel& model() { return model_; }
+
+  /// Viewports shown: 1, or 2 in the compare view (left BP, right baseline).
+  int numViews() const { return view_.mode == ui::ViewMode::Compare ? 2 : 1; }
+  /// What viewport `i` draws, and how.
+  render::ViewContent content(int i);
+  render::DrawStyle style(int i) const;
+  const ViewSlot& slot(int i) const { return slots_[i]; }
+  /// The viewports' rectangles as last laid out (for hover picking and screenshots).
+  void setViewRects(const std::vector<render::ViewRect>& rects) { rects_ = rects; }
+  const std::vector<render::ViewRect>& viewRects() const { return rects_; }
+
+  Document* document() { return doc_.get(); }
+  SolveScheduler* scheduler() { return scheduler_.get(); }
+  bool loading() const { return loader_.state() == DocumentLoader::State::Running; }
+  /// The document is loaded and frames 0..frame are solved causally (with the baseline where it is shown) and
+  /// the viewports show them: what a screenshot waits for.
+  bool settled() const;
+  /// A fatal start-up problem (the document given on the command line failed to load), for headless runs.
+  const std::string& startupError() const { return startupError_; }
+  bool quitRequested() const { return quit_; }
+  /// A PNG of the viewport area was asked for (File ▸ Export ▸ PNG); returns the path once and forgets it.
+  std::optional<std::string> takePngRequest();
+  void reportPngWritten(const std::string& path, const std::string& error);
+  /// Frames drawn per second, measured by the window.
+  void setMeasuredFps(double fps) { model_.fps = fps; }
+  void setGlInfo(const std::string& s) { model_.glInfo = s; }
+  /// For screenshots and tests: projected target markers, legends and metrics of each viewport.
+  core::Json describeViews() const;
+  /// The session as it would be saved now.
+  Session currentSession() const;
+
+  // ui::Actions
+  void open(ui::FileKind kind, const std::string& path) override;
+  void openDemo() override;
+  void saveSession(const std::string& path) override;
+  void exportResult(core::SolverKind solver, const std::string& folder) override;
+  void exportPng(const std::string& path) override;
+  void setParams(const core::SolveParams& params) override;
+  void setFrame(int frame) override;
+  void togglePlay() override;
+  void step(int delta) override;
+  void jumpToNextPop() override;
+  void viewChanged() override;
+  void toggleBaseline() override;
+  void frameFace() override;
+  void cameraPreset(bool side) override;
+  void hover(int view, float x, float y) override;
+  void requestQuit() override;
+  void answerQuit(bool save, bool quit) override;
+  void dismissError() override;
+
+ private:
+  void startLoad(const DocumentSource& source);
+  void adopt(std::unique_ptr<Document> doc);
+  void applySession(const Session& s, bool includeDocument);
+  void updateSlot(ViewSlot& slot);
+  void updateModels(double now);
+  void updateInspector();
+  void fillTake(bool baseline, const std::vector<SolvedFrame>& frames, ui::SolverView& out);
+  void markUnsaved() { model_.unsaved = true; }
+  void error(const std::string& message);
+  uint64_t coloringKey() const;
+
+  StudioOptions options_;
+  ui::ViewState view_;
+  ui::PlaybackState playback_;
+  core::SolveParams params_, editParams_;
+  render::OrbitCamera camera_;
+  ui::StudioModel model_;
+  DocumentSource pendingSource_;  ///< what File ▸ Open is assembling
+  std::optional<Session> sessionAfterLoad_;
+  DocumentLoader loader_;
+  std::unique_ptr<Document> doc_;
+  std::unique_ptr<SolveScheduler> scheduler_;
+  PoseSetPalette palette_;
+  ViewSlot slots_[2];
+  std::vector<render::ViewRect> rects_;
+  ExportJob export_;
+  std::optional<std::pair<core::SolverKind, std::string>> exportQueued_;
+  std::optional<std::string> pngRequest_;
+  RecentFiles recent_;
+  std::string startupError_;
+  bool startup_ = true;
+  bool quit_ = false;
+  double now_ = 0.0, playAnchorTime_ = 0.0, lastAutosave_ = 0.0, lastModelUpdate_ = -1.0;
+  int playAnchorFrame_ = 0;
+  uint64_t modelRevision_ = 0;
+  std::vector<int> pops_;
+  int hoverView_ = -1;
+  float hoverX_ = 0, hoverY_ = 0;
+  uint64_t inspectorKey_ = 0;
+};
+
+}  // namespace blendmap::studio

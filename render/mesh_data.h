@@ -1,0 +1,71 @@
+#pragma once
+// CPU-side geometry the renderer draws, with dirty flags that drive lazy GPU uploads (in the manner of libigl's
+// MeshGL): whoever changes a field sets its bit, the renderer uploads only flagged fields on the next draw and clears
+// the bits. Every layer carries a process-unique `id` so a renderer can keep its GPU buffers per layer.
+//
+// Shapes: positions, normals and colours are #V by 3 row-major floats (rig units; unit normals; linear RGB in
+// [0, 1]); `triangles` holds 3 vertex indices per triangle, `edges` 2 per wireframe segment (the polygons' own
+// edges, so quads show as quads).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace blendmap::render {
+
+using Points3f = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+enum DirtyBits : uint32_t {
+  kDirtyPositions = 1u << 0,
+  kDirtyNormals = 1u << 1,
+  kDirtyColors = 1u << 2,
+  kDirtyTriangles = 1u << 3,
+  kDirtyEdges = 1u << 4,
+  kDirtyAll = 0x1fu,
+};
+
+/// A fresh id for a new layer.
+uint64_t nextLayerId();
+
+/// A triangle mesh with per-vertex normals and colours.
+struct MeshData {
+  Points3f positions;
+  Points3f normals;
+  Points3f colors;
+  std::vector<uint32_t> triangles;
+  std::vector<uint32_t> edges;
+  uint32_t dirty = kDirtyAll;
+  uint64_t id = nextLayerId();
+
+  int numVertices() const { return static_cast<int>(positions.rows()); }
+  /// Replaces the positions and recomputes the normals (sets both bits).
+  void setPositions(const Points3f& p);
+  /// Replaces the colours (sets the colour bit).
+  void setColors(const Points3f& c);
+};
+
+/// Round points drawn at a fixed size in pixels (markers).
+struct PointLayer {
+  Points3f positions;  ///< #points by 3, rig units; rows with NaN are not drawn
+  Points3f colors;     ///< #points by 3
+  float size = 8.0f;   ///< diameter in pixels
+  uint32_t dirty = kDirtyAll;
+  uint64_t id = nextLayerId();
+};
+
+/// Line segments (error vectors): rows 2k and 2k+1 are the ends of segment k.
+struct LineLayer {
+  Points3f positions;  ///< 2 #segments by 3, rig units
+  Points3f colors;     ///< 2 #segments by 3
+  uint32_t dirty = kDirtyAll;
+  uint64_t id = nextLayerId();
+};
+
+/// Fan-triangulates polygons given in the rig's compressed layout (offsets #F+1, indices concatenated).
+std::vector<uint32_t> triangulatePolygons(const std::vector<int>& faceOffsets, const std::vector<int>& faceIndices);
+/// The polygons' unique edges (2 indices each, smaller first), for the wireframe.
+std::vector<uint32_t> polygonEdges(const std::vector<int>& faceOffsets, const std::vector<int>& faceIndices);
+/// Area-weighted vertex normals of a triangle mesh (#V by 3, unit length; zero for unused vertices).
+Points3f vertexNormals(const Points3f& positions, const std::vector<uint32_t>& triangles);
+
+}  // namespace blendmap::render

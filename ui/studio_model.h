@@ -1,0 +1,140 @@
+#pragma once
+// What the panels display, filled in by the app's logic (app/studio) each frame or when something changed. Plain
+// data only: the panels read it and never compute it, so everything shown is testable without a window.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace blendmap::ui {
+
+using Rgb = std::array<float, 3>;  ///< linear RGB in [0, 1]
+
+/// Solve state of one frame on the timeline.
+enum class FrameStatus : uint8_t {
+  Stale,       ///< solved with earlier parameters (or not yet at all)
+  Preview,     ///< the visible frame, re-solved at once with the new parameters, before the causal pass reaches it
+  InProgress,  ///< the background worker is solving it
+  Solved,      ///< solved causally with the current parameters
+};
+
+/// Metrics of one solver for the current frame (NaN / -1 where unknown).
+struct FrameMetrics {
+  bool valid = false;
+  bool stale = false;      ///< solved with older parameters
+  double energy = 0.0;     ///< F(T) of the frame
+  double markerRms = 0.0;  ///< rig units
+  double denseRms = -1.0;  ///< against the truth mesh, rig units (-1: no truth)
+  int flips = 0;           ///< features whose pose set changed since the previous frame
+  int poseSets = 0;        ///< distinct pose sets over the features
+  int poses = 0;           ///< distinct poses
+};
+
+/// Metrics of one solver over the frames solved so far (method.md definitions).
+struct TakeMetricsModel {
+  int solvedFrames = 0, totalFrames = 0;
+  double labelFlips = 0.0, edgeDiscontinuity = 0.0, posesPerFrame = 0.0;
+  double markerRms = 0.0;
+  double denseRms = -1.0, denseRmsDoNothing = -1.0;
+};
+
+/// One pose set in the legend: its colour, its poses' names, how much of the face it covers.
+struct LegendEntry {
+  int label = -1;
+  Rgb color{0.5f, 0.5f, 0.5f};
+  std::string poseA, poseB;
+  double coverage = 0.0;  ///< fraction of the face's moving vertices whose owning feature uses this set
+  int features = 0;       ///< features using it
+};
+
+/// Everything one solver's viewport shows beside the face.
+struct SolverView {
+  std::string name;  ///< "BP" or "independent"
+  FrameMetrics frame;
+  TakeMetricsModel take;
+  std::vector<LegendEntry> legend;  ///< sorted by coverage, largest first
+};
+
+/// A colour bar for continuous colourings.
+struct ColorBar {
+  bool visible = false;
+  std::string title;            ///< e.g. "W(jawOpen)" or "error (cm)"
+  double min = 0.0, max = 1.0;  ///< values at the ends
+  std::vector<Rgb> colors;      ///< samples from min to max
+};
+
+/// The hovered vertex or marker.
+struct InspectorModel {
+  struct Alternative {
+    std::string poseA, poseB;
+    double dataCost = 0.0;   ///< R_i(t), normalised units
+    double localCost = 0.0;  ///< R_i(t) + k_t S(t, t') + k_s sum_j S(t, t_j) with the neighbours' current sets
+    bool chosen = false;
+  };
+  bool valid = false;
+  std::string what;  ///< "vertex 1234" or "marker M012"
+  int feature = -1;
+  std::string marker;  ///< the feature's marker name
+  std::string poseA, poseB;
+  double w0 = 0, wa = 0, wb = 0;
+  double error = -1.0;                    ///< the feature's marker error, rig units (-1: marker missing this frame)
+  std::string solver;                     ///< which viewport was hovered
+  std::vector<Alternative> alternatives;  ///< the chosen set and the best others, cheapest local cost first
+};
+
+/// Timeline: status and plots per frame, and the background solve's progress.
+struct TimelineModel {
+  int numFrames = 0;
+  double fps = 60.0;
+  std::vector<int> frameNumbers;
+  std::vector<FrameStatus> status;          ///< of the BP solve
+  std::vector<float> energy, flips, error;  ///< per frame of the shown solver (NaN where unsolved)
+  std::vector<int> pops;                    ///< frames where the shown solver's pose sets pop
+  bool solving = false;
+  double progress = 0.0;     ///< 0..1 of the background pass
+  double etaSeconds = -1.0;  ///< estimate of the time left (-1: unknown)
+  std::string progressText;  ///< e.g. "BP: 120/358 frames"
+};
+
+/// Curves panel: weight curves over time.
+struct CurvesModel {
+  std::string title;
+  std::vector<std::string> names;
+  std::vector<Rgb> colors;
+  std::vector<std::vector<float>> series;  ///< one per name, one value per frame (NaN where unsolved)
+};
+
+struct StudioModel {
+  std::string documentName;  ///< "embedded default" or the take's file name
+  bool hasDocument = false;
+  bool loading = false;
+  double loadProgress = 0.0;
+  std::string loadStage;
+  std::string rigInfo;  ///< "26,719 vertices, 57 poses, 1,596 pose sets; 100 markers, 358 frames"
+  std::vector<std::string> poseNames;
+  std::vector<std::string> featureNames;  ///< marker name of each feature
+
+  SolverView bp, independent;
+  ColorBar colorBar;
+  TimelineModel timeline;
+  CurvesModel curves;
+  InspectorModel inspector;
+
+  double lastVisibleSolveMs = -1.0;    ///< the last visible-frame re-solve after a parameter change
+  double lastTakeSolveSeconds = -1.0;  ///< the last complete background re-solve of the take
+  double fps = 0.0;                    ///< frames drawn per second, measured
+
+  std::vector<std::string> recentFiles;
+  std::string sessionPath;
+  bool unsaved = false;
+  bool exporting = false;
+  double exportProgress = 0.0;
+  std::string exportText;
+  std::string statusLine;    ///< the latest message for the status bar
+  std::string errorMessage;  ///< shown in a modal until dismissed
+  bool quitPrompt = false;   ///< "save changes before quitting?"
+  std::string glInfo;
+};
+
+}  // namespace blendmap::ui

@@ -1,0 +1,64 @@
+#pragma once
+// The plain state the studio's panels edit. No ImGui here: the app's logic, sessions and tests use these structs
+// without a window, and the panels (panels.h) edit them in place and then tell the app through ui::Actions.
+
+#include <string>
+
+namespace blendmap::ui {
+
+/// Which solution the viewport shows: BP, the independent baseline, or both side by side with one camera.
+enum class ViewMode { Bp, Independent, Compare };
+
+/// How the face is coloured.
+enum class ColoringKind {
+  PoseSet,  ///< each distinct pose set its own stable colour (the paper's Figure 1 b/d), with a legend
+  Weight,   ///< W_p(v) of one pose as a heat map with a colour bar
+  Error,    ///< fit error: distance to the truth mesh where one is loaded, else the owning marker's error
+  Flips,    ///< where the owning feature's pose set changed since the previous frame
+  Plain,    ///< skin grey, for looking at the shape
+};
+
+struct Coloring {
+  ColoringKind kind = ColoringKind::PoseSet;
+  std::string pose;  ///< the pose shown by ColoringKind::Weight (a rig pose name)
+  bool operator==(const Coloring& o) const { return kind == o.kind && pose == o.pose; }
+};
+
+/// Layers of a viewport, each toggled on its own.
+struct LayerToggles {
+  bool mesh = true;           ///< the blended face
+  bool wireframe = false;     ///< its polygon edges
+  bool lit = true;            ///< shading with normals (off: flat colours, as pixel tests want)
+  bool targets = true;        ///< aligned target markers (white discs)
+  bool reconstructed = true;  ///< the blended mesh at the marker vertices (small blue discs)
+  bool errors = true;         ///< vectors from reconstructed to target markers, coloured by error
+};
+
+struct ViewState {
+  ViewMode mode = ViewMode::Bp;
+  Coloring coloring;
+  LayerToggles layers;
+  /// Errors at or above this many rig units show in the hottest colour (error colouring and error vectors);
+  /// 0 = automatic (2% of the face's radius, set when a document opens).
+  double errorScale = 0.0;
+  int selectedFeature = -1;  ///< feature whose curves the Curves panel shows (-1: none)
+  int selectedPose = -1;     ///< pose whose mean weight curve the Curves panel shows (-1: none)
+  bool showHelp = false;
+  bool showMetrics = true;
+};
+
+/// The timeline's transport.
+struct PlaybackState {
+  int frame = 0;  ///< current frame index (0-based, into the take's frames)
+  bool playing = false;
+  bool loop = true;
+  double speed = 1.0;  ///< multiple of the take's frame rate
+};
+
+std::string viewModeName(ViewMode m);  ///< "bp", "independent", "compare"
+bool parseViewMode(const std::string& s, ViewMode& out);
+std::string coloringName(const Coloring& c);  ///< "poseset", "weight:<pose>", "error", "flips", "plain"
+/// Parses the names coloringName writes; false (with `error` filled) for anything else.
+bool parseColoring(const std::string& s, Coloring& out, std::string* error = nullptr);
+
+}  // namespace blendmap::ui
