@@ -14,3 +14,8 @@ target_compile_definitions(blendmap_core_tests PRIVATE
   BLENDMAP_SOURCE_DIR="${BLENDMAP_ROOT}")
 add_dependencies(blendmap_core_tests blendmap)
 gtest_discover_tests(blendmap_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# blendmap-studio's suites (logic without a window, and the real window under xvfb-run).
+if(BLENDMAP_BUILD_STUDIO)
+  add_subdirectory(studio)
+endif()

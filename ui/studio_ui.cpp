@@ -33,6 +33,13 @@ std::string duration(double s) {
   return fmt("%.0f min", s / 60.0);
 }
 
+std::string solverLabel(core::SolverKind k) {
+  const std::string n = core::solverName(k);
+  if (n == "bp") return "BP (Ma et al. 2008)";
+  if (n == "independent") return "independent (Pighin & Lewis)";
+  return n;
+}
+
 /// k_s / k_t: a logarithmic slider and a typed entry beside it. True when the value changed.
 bool logParameter(const char* label, double* v, const char* help) {
   ImGui::PushID(label);
@@ -332,12 +339,15 @@ void parametersPanel(StudioUi& ui) {
   core::SolveParams& p = *ui.params;
   if (ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
     bool changed = false;
-    int solver = p.solver == core::SolverKind::Bp ? 0 : 1;
-    const char* solvers[] = {"BP (Ma et al. 2008)", "independent (Pighin & Lewis)"};
+    // Every solver the library knows (solverName answers "?" past the last one).
     ImGui::SetNextItemWidth(-60);
-    if (ImGui::Combo("solver", &solver, solvers, 2)) {
-      p.solver = solver == 0 ? core::SolverKind::Bp : core::SolverKind::Independent;
-      changed = true;
+    if (ImGui::BeginCombo("solver", solverLabel(p.solver).c_str())) {
+      for (int k = 0; k < 16; ++k) {
+        const auto kind = static_cast<core::SolverKind>(k);
+        if (core::solverName(kind) == "?") break;
+        if (ImGui::Selectable(solverLabel(kind).c_str(), kind == p.solver)) p.solver = kind, changed = true;
+      }
+      ImGui::EndCombo();
     }
     changed |=
         logParameter("k_s", &p.ks, "spatial smoothness: the cost of neighbouring features using different pose sets");

@@ -70,7 +70,9 @@ FrameStats SolveScheduler::computeStats(int f, const core::FrameSolution& s,
   const int nf = r.numFeatures();
   // Marker error at the features.
   const Eigen::MatrixXd targets = r.targetPositions(f);
-  const Eigen::MatrixXd at = r.blender().blendVertices(labels, s.weights, r.featureVertices());
+  // Blend through the Retargeter so every solver kind (pose pairs, global weights, ...) is measured the same way.
+  Eigen::MatrixXd mesh;
+  r.blendFrame(s, mesh);
   st.featureError.resize(nf);
   for (int i = 0; i < nf; ++i) {
     const int m = r.featureMarkers()[i];
@@ -78,14 +80,12 @@ FrameStats SolveScheduler::computeStats(int f, const core::FrameSolution& s,
       st.featureError[i] = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
-    const double e2 = (targets.row(m) - at.row(i)).squaredNorm();
+    const double e2 = (targets.row(m) - mesh.row(r.featureVertices()[i])).squaredNorm();
     st.featureError[i] = static_cast<float>(std::sqrt(e2));
     st.markerSq += e2;
     ++st.markerCount;
   }
   if (options_.denseStats && !doc_.truth.empty()) {
-    Eigen::MatrixXd mesh;
-    r.blender().blend(labels, s.weights, mesh);
     const Eigen::MatrixXd& truth = doc_.truth[f];
     for (int v : doc_.faceVertices) {
       st.denseSq += (mesh.row(v) - truth.row(v)).squaredNorm();
@@ -101,7 +101,7 @@ FrameStats SolveScheduler::computeStats(int f, const core::FrameSolution& s,
   std::vector<char> used(labels.numPoses(), 0);
   for (int l : s.weights.labels) used[labels.poseA(l)] = used[labels.poseB(l)] = 1;
   st.poses = static_cast<int>(std::count(used.begin(), used.end(), 1));
-  st.meanWeights = r.blender().meanPoseWeights(labels, s.weights).cast<float>();
+  st.meanWeights = r.poseCurves(s).cast<float>();
   return st;
 }
 

@@ -235,7 +235,8 @@ void StudioApp::updateSlot(ViewSlot& slot) {
     slot.builtRevision = rev;
     slot.builtColoring = 0;
     ui::SolverView& sv = slot.baseline ? model_.independent : model_.bp;
-    sv.name = slot.baseline ? "independent" : (params_.solver == core::SolverKind::Bp ? "BP" : "independent");
+    sv.name = slot.baseline ? "independent"
+                            : (params_.solver == core::SolverKind::Bp ? "BP" : core::solverName(params_.solver));
     sv.frame = ui::FrameMetrics{};
     if (slot.hasSolution) {
       const FrameStats& st = slot.current.stats;

@@ -1,0 +1,208 @@
+// StudioApp, the window-less app: actions as the panels call them, playback timing, the viewports' content, export,
+// sessions (including one whose files moved) and the quit prompt.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "app/studio/studio_app.h"
+#include "render/renderer.h"
+
+namespace fs = std::filesystem;
+using namespace blendmap;
+
+namespace {
+studio::StudioOptions synchronousOptions(const fs::path& config) {
+  studio::StudioOptions o;
+  o.synchronousLoad = true;
+  o.scheduler.background = false;
+  o.persistent = true;
+  o.configDir = config.string();
+  o.autosaveSeconds = 1e9;
+  return o;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("blendmap-studio-app-" + std::to_string(::getpid()) + "-" +
+                                        std::to_string(reinterpret_cast<uintptr_t>(this)));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+}  // namespace
+
+TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path));
+  ASSERT_NE(app.document(), nullptr);
+  EXPECT_TRUE(app.startupError().empty());
+  app.update(0.0);
+  app.setViewRects({{0, 0, 800, 600}});
+  EXPECT_TRUE(app.settled());
+  EXPECT_EQ(app.model().documentName, "embedded default");
+  EXPECT_GE(app.model().lastVisibleSolveMs, 0.0);
+  EXPECT_FALSE(app.model().bp.legend.empty());
+  EXPECT_EQ(app.model().timeline.numFrames, app.document()->numFrames());
+
+  // Lazy uploads: drawing twice uploads once; a new colouring uploads colours only.
+  render::NullRenderer r;
+  r.drawView({0, 0, 800, 600}, app.camera(), app.content(0), app.style(0));
+  const long first = r.uploadStats().uploads;
+  EXPECT_GT(first, 0);
+  app.update(0.01);
+  r.drawView({0, 0, 800, 600}, app.camera(), app.content(0), app.style(0));
+  EXPECT_EQ(r.uploadStats().uploads, first);
+  app.view().coloring.kind = ui::ColoringKind::Flips;
+  app.viewChanged();
+  app.update(0.02);
+  r.drawView({0, 0, 800, 600}, app.camera(), app.content(0), app.style(0));
+  EXPECT_EQ(r.uploadStats().uploads, first + 2) << "face colours and error-vector colours";
+
+  // Layers toggle what a viewport contains.
+  app.view().layers.targets = app.view().layers.reconstructed = app.view().layers.errors = false;
+  EXPECT_TRUE(app.content(0).points.empty());
+  EXPECT_TRUE(app.content(0).lines.empty());
+
+  // Compare: two viewports, the right one the baseline, with more pose sets on the face.
+  app.view().layers.targets = true;
+  app.view().coloring.kind = ui::ColoringKind::PoseSet;
+  app.view().mode = ui::ViewMode::Compare;
+  app.setFrame(400);
+  app.update(0.03);
+  EXPECT_EQ(app.numViews(), 2);
+  EXPECT_TRUE(app.slot(1).baseline);
+  EXPECT_LT(app.model().bp.legend.size(), app.model().independent.legend.size());
+  app.setViewRects({{0, 0, 400, 600}, {402, 0, 400, 600}});
+  const core::Json d = app.describeViews();
+  ASSERT_EQ(d.find("views")->size(), 2u);
+  EXPECT_GT(d.find("views")->asArray()[0].find("markers")->size(), 20u) << "markers project into the viewport";
+  app.toggleBaseline();
+  EXPECT_EQ(app.view().mode, ui::ViewMode::Independent);
+}
+
+TEST(StudioApp, PlaybackFollowsTheClockAndDropsFrames) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path));
+  app.update(10.0);
+  app.setFrame(0);
+  app.togglePlay();
+  app.update(10.5);  // half a second at 60 fps, however few UI frames were drawn
+  EXPECT_EQ(app.playback().frame, 30);
+  app.update(11.0);
+  EXPECT_EQ(app.playback().frame, 60);
+  app.togglePlay();
+  app.step(1);
+  EXPECT_EQ(app.playback().frame, 61);
+  app.step(-2);
+  EXPECT_EQ(app.playback().frame, 59);
+  app.setFrame(app.document()->numFrames() - 1);
+  app.step(1);
+  EXPECT_EQ(app.playback().frame, 0) << "loop wraps";
+  app.update(11.1);
+  ASSERT_FALSE(app.model().timeline.pops.empty());
+  app.setFrame(0);
+  app.jumpToNextPop();
+  EXPECT_EQ(app.playback().frame, app.model().timeline.pops.front());
+}
+
+TEST(StudioApp, ParameterChangesReSolveAndMarkTheSessionUnsaved) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path));
+  app.update(0.0);
+  EXPECT_FALSE(app.model().unsaved);
+  core::SolveParams p = app.editParams();
+  p.ks = 3.0;
+  app.setParams(p);
+  EXPECT_TRUE(app.model().unsaved);
+  EXPECT_DOUBLE_EQ(app.scheduler()->params().ks, 3.0);
+  app.update(0.1);
+  EXPECT_TRUE(app.settled());
+  p.ks = -1;  // refused, the old value stays
+  app.setParams(p);
+  EXPECT_FALSE(app.model().errorMessage.empty());
+  EXPECT_DOUBLE_EQ(app.editParams().ks, 3.0);
+  app.dismissError();
+  // Quitting with unsaved changes asks first.
+  app.requestQuit();
+  EXPECT_TRUE(app.model().quitPrompt);
+  EXPECT_FALSE(app.quitRequested());
+  app.answerQuit(false, false);
+  EXPECT_FALSE(app.quitRequested());
+  app.requestQuit();
+  app.answerQuit(false, true);
+  EXPECT_TRUE(app.quitRequested());
+}
+
+TEST(StudioApp, SessionsSaveAndReopenAndMovedFilesGiveAMessage) {
+  TempDir tmp;
+  const std::string session = (tmp.path / "a.blendmap.json").string();
+  {
+    studio::StudioApp app(synchronousOptions(tmp.path));
+    core::SolveParams p = app.editParams();
+    p.kt = 0.7;
+    app.setParams(p);
+    app.view().mode = ui::ViewMode::Compare;
+    app.camera().yaw = 0.3f;
+    app.setFrame(42);
+    app.saveSession(session);
+    EXPECT_FALSE(app.model().unsaved);
+    EXPECT_EQ(app.model().sessionPath, session);
+  }
+  {
+    studio::StudioOptions o = synchronousOptions(tmp.path);
+    o.sessionPath = session;
+    studio::StudioApp app(o);
+    app.update(0.0);
+    ASSERT_NE(app.document(), nullptr);
+    EXPECT_DOUBLE_EQ(app.scheduler()->params().kt, 0.7);
+    EXPECT_EQ(app.view().mode, ui::ViewMode::Compare);
+    EXPECT_FLOAT_EQ(app.camera().yaw, 0.3f);
+    EXPECT_EQ(app.playback().frame, 42);
+    EXPECT_TRUE(app.model().errorMessage.empty());
+  }
+  // A session whose files are gone: a clear message, the parameters applied, the open scene kept, no crash.
+  const std::string lost = (tmp.path / "lost.json").string();
+  std::ofstream(lost) << R"({"format": "blendmap-studio session", "version": 1,
+    "document": {"demo": false, "rig": "/nonexistent/ict", "take": "/nonexistent/take.csv"},
+    "params": {"solver": "bp", "ks": 0.9, "kt": 0.1}})";
+  studio::StudioApp app(synchronousOptions(tmp.path));
+  app.open(ui::FileKind::Session, lost);
+  EXPECT_NE(app.model().errorMessage.find("not there"), std::string::npos) << app.model().errorMessage;
+  EXPECT_NE(app.model().errorMessage.find("/nonexistent/ict"), std::string::npos);
+  ASSERT_NE(app.document(), nullptr);
+  EXPECT_TRUE(app.document()->source.demo);
+  EXPECT_DOUBLE_EQ(app.scheduler()->params().ks, 0.9);
+  // At start-up the same session is a start-up error (headless runs exit with it) over the embedded default.
+  studio::StudioOptions o = synchronousOptions(tmp.path);
+  o.sessionPath = lost;
+  studio::StudioApp startup(o);
+  EXPECT_NE(startup.startupError().find("not there"), std::string::npos);
+  // Opening a rig that does not exist keeps the open scene and says which file.
+  app.dismissError();
+  app.open(ui::FileKind::Rig, "/nonexistent/rig");
+  app.open(ui::FileKind::Take, "/nonexistent/take.csv");
+  EXPECT_NE(app.model().errorMessage.find("/nonexistent/rig"), std::string::npos) << app.model().errorMessage;
+  EXPECT_TRUE(app.document()->source.demo);
+}
+
+TEST(StudioApp, ExportWritesWhatTheCliWrites) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path));
+  app.update(0.0);
+  const fs::path out = tmp.path / "export-bp";
+  app.exportResult(core::SolverKind::Bp, out.string());
+  for (int k = 0; k < 600 && (app.model().exporting || !fs::exists(out / "report.json")); ++k) {
+    app.update(0.1 * k);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (const char* f : {"labels.csv", "curves.csv", "mesh.pc2", "report.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(app.model().errorMessage.empty()) << app.model().errorMessage;
+  EXPECT_NE(app.model().statusLine.find("exported"), std::string::npos);
+}

@@ -1,0 +1,206 @@
+// The real blendmap-studio window, rendered by Mesa under `xvfb-run -a`, asserted on pixels: the screenshot is not
+// blank, markers are drawn where the app says they project, BP's pose-set colouring shows fewer distinct colours over
+// the face than the baseline's on the (noisy) embedded default, and the failure modes exit cleanly with a message.
+// Skips only when xvfb-run is missing (scripts/install-deps.sh installs it, so CI always runs these).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <stb_image.h>
+
+#include "core/util/json.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+Result run(const std::string& command) {
+  Result r;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool haveXvfb() {
+  return std::string(BLENDMAP_XVFB_RUN).find("NOTFOUND") == std::string::npos && fs::exists(BLENDMAP_XVFB_RUN);
+}
+
+struct Image {
+  int w = 0, h = 0;
+  std::vector<unsigned char> px;  // RGB
+  const unsigned char* at(int x, int y) const { return &px[(static_cast<size_t>(y) * w + x) * 3]; }
+};
+
+Image loadPng(const std::string& path) {
+  Image img;
+  int n = 0;
+  unsigned char* data = stbi_load(path.c_str(), &img.w, &img.h, &n, 3);
+  if (data) {
+    img.px.assign(data, data + static_cast<size_t>(img.w) * img.h * 3);
+    stbi_image_free(data);
+  }
+  return img;
+}
+
+class StudioGui : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs it)";
+    dir_ = fs::temp_directory_path() / ("blendmap-studio-gui-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_, ec);
+  }
+  /// Runs the studio under xvfb-run with a screenshot; returns the exit code and output.
+  Result shoot(const std::string& name, const std::string& args) {
+    const std::string png = (dir_ / name).string();
+    return run(std::string(BLENDMAP_XVFB_RUN) + " -a -s '-screen 0 1920x1080x24' " + BLENDMAP_STUDIO +
+               " --screenshot " + png + " --size 1280x800 --timeout 300 --config-dir " + (dir_ / "cfg").string() + " " +
+               args);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+blendmap::core::Json sidecar(const std::string& png) {
+  return blendmap::core::Json::parseFile(png + ".json");
+}
+
+/// Distinct colours inside a rectangle that cover at least `minPixels` pixels, excluding `ignore`.
+int distinctColours(const Image& img, const blendmap::core::Json& rect, int minPixels,
+                    const std::set<std::tuple<int, int, int>>& ignore) {
+  const auto& r = rect.asArray();
+  const int x0 = static_cast<int>(r[0].asNumber()), y0 = static_cast<int>(r[1].asNumber());
+  const int w = static_cast<int>(r[2].asNumber()), h = static_cast<int>(r[3].asNumber());
+  std::map<std::tuple<int, int, int>, int> count;
+  for (int y = y0; y < y0 + h && y < img.h; ++y)
+    for (int x = x0; x < x0 + w && x < img.w; ++x) {
+      const unsigned char* p = img.at(x, y);
+      count[{p[0], p[1], p[2]}]++;
+    }
+  int n = 0;
+  for (const auto& [c, k] : count)
+    if (k >= minPixels && !ignore.count(c)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_F(StudioGui, ScreenshotOfTheEmbeddedDefaultIsNotBlank) {
+  const Result r = shoot("default.png", "--frame 200");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Image img = loadPng(path("default.png"));
+  ASSERT_EQ(img.w, 1280);
+  ASSERT_EQ(img.h, 800);
+  std::set<std::tuple<int, int, int>> colours;
+  double sum = 0, sq = 0;
+  for (int y = 0; y < img.h; y += 2)
+    for (int x = 0; x < img.w; x += 2) {
+      const unsigned char* p = img.at(x, y);
+      colours.insert({p[0], p[1], p[2]});
+      const double l = 0.3 * p[0] + 0.59 * p[1] + 0.11 * p[2];
+      sum += l;
+      sq += l * l;
+    }
+  const double n = (img.w / 2.0) * (img.h / 2.0);
+  const double sd = std::sqrt(sq / n - (sum / n) * (sum / n));
+  EXPECT_GT(colours.size(), 200u) << "a face, panels and text, not a flat fill";
+  EXPECT_GT(sd, 15.0);
+  // The viewport itself holds the shaded face: many more colours than its flat background.
+  const auto info = sidecar(path("default.png"));
+  const auto& view = info.find("views")->asArray().at(0);
+  EXPECT_GT(distinctColours(img, *view.find("rect"), 1, {}), 500);
+  EXPECT_NE(info.stringOr("gl", "").find("OpenGL"), std::string::npos);
+}
+
+TEST_F(StudioGui, MarkersAreDrawnWhereTheyProject) {
+  auto whiteNear = [](const Image& img, double x, double y) {
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) {
+        const int px = static_cast<int>(x) + dx, py = static_cast<int>(y) + dy;
+        if (px < 0 || py < 0 || px >= img.w || py >= img.h) continue;
+        const unsigned char* p = img.at(px, py);
+        if (p[0] >= 235 && p[1] >= 235 && p[2] >= 235) return true;
+      }
+    return false;
+  };
+  const Result on = shoot("markers.png", "--frame 120 --unlit --hide errors,reconstructed,metrics");
+  ASSERT_EQ(on.code, 0) << on.output;
+  const Result off = shoot("nomarkers.png", "--frame 120 --unlit --hide markers,metrics");
+  ASSERT_EQ(off.code, 0) << off.output;
+  const Image withMarkers = loadPng(path("markers.png")), without = loadPng(path("nomarkers.png"));
+  const blendmap::core::Json info = sidecar(path("markers.png"));
+  const auto& markers = *info.find("views")->asArray().at(0).find("markers");
+  ASSERT_GT(markers.size(), 30u) << "most of the 48 markers face the front camera";
+  int hits = 0, falseHits = 0;
+  for (const auto& m : markers.asArray()) {
+    const double x = m.asArray()[0].asNumber(), y = m.asArray()[1].asNumber();
+    hits += whiteNear(withMarkers, x, y);
+    falseHits += whiteNear(without, x, y);
+  }
+  EXPECT_GE(hits, static_cast<int>(0.9 * markers.size())) << hits << " of " << markers.size() << " markers found";
+  EXPECT_LE(falseHits, static_cast<int>(0.1 * markers.size())) << "with markers hidden the spots are not white";
+}
+
+TEST_F(StudioGui, CompareViewShowsFewerPoseSetColoursForBpThanForTheBaseline) {
+  const Result r = shoot("compare.png", "--view compare --coloring poseset --unlit --hide markers,metrics --frame 400");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Image img = loadPng(path("compare.png"));
+  const auto info = sidecar(path("compare.png"));
+  const auto& views = info.find("views")->asArray();
+  ASSERT_EQ(views.size(), 2u);
+  EXPECT_EQ(views[0].stringOr("solver", ""), "bp");
+  EXPECT_EQ(views[1].stringOr("solver", ""), "independent");
+  // Unlit categorical colouring: every face pixel is exactly a palette colour. Skin grey and the background are
+  // not pose sets; small specks (edge pixels, a set owning a few vertices) are not counted.
+  const std::set<std::tuple<int, int, int>> ignore{{189, 184, 179}, {41, 43, 51}};
+  const int bp = distinctColours(img, *views[0].find("rect"), 40, ignore);
+  const int base = distinctColours(img, *views[1].find("rect"), 40, ignore);
+  EXPECT_GE(bp, 1);
+  EXPECT_LT(bp, base) << "BP " << bp << " pose-set colours, baseline " << base;
+  // The colours counted are the legend's: each view's legend names its sets.
+  EXPECT_LT(views[0].find("legend")->size(), views[1].find("legend")->size());
+}
+
+TEST_F(StudioGui, NoDisplayGivesAClearMessageNotACrash) {
+  const Result r =
+      run(std::string("env -u DISPLAY -u WAYLAND_DISPLAY ") + BLENDMAP_STUDIO + " --screenshot " + path("none.png"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("no display available"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("blendmap"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("none.png")));
+}
+
+TEST_F(StudioGui, MissingFilesAndMovedSessionsExitWithAMessage) {
+  Result r = shoot("missing.png", "--rig /nonexistent/rig --take /nonexistent/take.csv");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/rig"), std::string::npos) << r.output;
+  const std::string session = path("moved.json");
+  std::ofstream(session) << R"({"format": "blendmap-studio session", "version": 1,
+    "document": {"demo": false, "rig": "/nonexistent/ict", "take": "/nonexistent/take.csv"}})";
+  r = shoot("moved.png", "--session " + session);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("not there"), std::string::npos) << r.output;
+  r = run(std::string(BLENDMAP_STUDIO) + " --coloring rainbow");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("poseset"), std::string::npos) << r.output;
+}

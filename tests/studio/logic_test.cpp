@@ -1,0 +1,272 @@
+// The studio's GL-free building blocks: view state, colour maps and the pose-set palette, camera maths, mesh data,
+// lazy uploads through the renderer interface, picking, embedded shaders, sessions and recent files.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "app/studio/color_maps.h"
+#include "app/studio/picking.h"
+#include "app/studio/session.h"
+#include "core/util/error.h"
+#include "render/camera.h"
+#include "render/mesh_data.h"
+#include "render/renderer.h"
+#include "render/shader_sources.h"
+#include "ui/ui_state.h"
+
+namespace fs = std::filesystem;
+using namespace blendmap;
+
+namespace {
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("blendmap-studio-test-" + std::to_string(::getpid()) + "-" +
+                                        std::to_string(reinterpret_cast<uintptr_t>(this)));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+}  // namespace
+
+TEST(UiState, ColoringNamesRoundTrip) {
+  for (const std::string name : {"poseset", "weight:jawOpen", "error", "flips", "plain"}) {
+    ui::Coloring c;
+    ASSERT_TRUE(ui::parseColoring(name, c)) << name;
+    EXPECT_EQ(ui::coloringName(c), name);
+  }
+  ui::Coloring c;
+  std::string err;
+  EXPECT_FALSE(ui::parseColoring("weight:", c, &err));
+  EXPECT_FALSE(ui::parseColoring("rainbow", c, &err));
+  EXPECT_NE(err.find("poseset"), std::string::npos) << "the error lists what is accepted";
+  ui::ViewMode m;
+  EXPECT_TRUE(ui::parseViewMode("compare", m));
+  EXPECT_EQ(m, ui::ViewMode::Compare);
+  EXPECT_FALSE(ui::parseViewMode("both", m));
+}
+
+TEST(ColorMaps, PaletteIsStableAndDistinct) {
+  studio::PoseSetPalette p;
+  const Eigen::Vector3f a = p.color(17), b = p.color(900), a2 = p.color(17);
+  EXPECT_EQ(a, a2) << "a pose set keeps its colour";
+  EXPECT_NE(a, b);
+  std::set<std::tuple<int, int, int>> seen;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3f c = studio::PoseSetPalette::paletteColor(k);
+    const float mx = c.maxCoeff(), mn = c.minCoeff();
+    EXPECT_GT(mx - mn, 0.2f) << "palette colour " << k << " is too grey (markers and skin are grey/white)";
+    seen.insert({int(std::lround(c.x() * 255)), int(std::lround(c.y() * 255)), int(std::lround(c.z() * 255))});
+  }
+  EXPECT_EQ(seen.size(), 200u) << "the first 200 pose sets get distinct 8-bit colours";
+}
+
+TEST(ColorMaps, RampsAreClampedAndMonotoneInLightness) {
+  EXPECT_EQ(studio::viridis(-1.0f), studio::viridis(0.0f));
+  EXPECT_EQ(studio::viridis(5.0f), studio::viridis(1.0f));
+  float last = -1;
+  for (int k = 0; k <= 10; ++k) {
+    const Eigen::Vector3f c = studio::viridis(k / 10.0f);
+    const float l = 0.3f * c.x() + 0.59f * c.y() + 0.11f * c.z();
+    EXPECT_GT(l, last);
+    last = l;
+  }
+  EXPECT_GT(studio::errorRamp(1.0f).x(), studio::errorRamp(1.0f).y()) << "large errors are red";
+  EXPECT_GT(studio::errorRamp(0.0f).y(), studio::errorRamp(0.0f).x()) << "small errors are green";
+}
+
+TEST(Camera, ProjectsTargetToCentreAndRaysInvertProjection) {
+  render::OrbitCamera cam;
+  cam.frame(Eigen::Vector3f(1, 2, 3), 10.0f);
+  Eigen::Vector3f s;
+  ASSERT_TRUE(cam.project(Eigen::Vector3f(1, 2, 3), 800, 600, s));
+  EXPECT_NEAR(s.x(), 400.0f, 1e-3);
+  EXPECT_NEAR(s.y(), 300.0f, 1e-3);
+  // Front view looks down -z: a point to the right (+x) projects right of centre, a point above (+y) above it.
+  ASSERT_TRUE(cam.project(Eigen::Vector3f(4, 5, 3), 800, 600, s));
+  EXPECT_GT(s.x(), 400.0f);
+  EXPECT_LT(s.y(), 300.0f);
+  const render::Ray r = cam.ray(s.x(), s.y(), 800, 600);
+  const Eigen::Vector3f p(4, 5, 3);
+  const float t = (p - r.origin).dot(r.direction);
+  EXPECT_LT((r.origin + t * r.direction - p).norm(), 1e-3f);
+  const float d = cam.distance;
+  cam.zoom(1);
+  EXPECT_NEAR(cam.distance, 0.9f * d, 1e-4);
+  cam.presetSide();
+  EXPECT_GT(cam.eye().x(), cam.target.x() + 0.5f * cam.distance) << "side view looks from +x";
+  cam.orbit(0, 1e6);
+  EXPECT_LT(cam.pitch, 1.56f) << "pitch stays short of the pole";
+}
+
+TEST(MeshData, TriangulatesPolygonsAndFindsEdgesAndNormals) {
+  // Two quads sharing an edge, in the z = 0 plane.
+  const std::vector<int> offsets{0, 4, 8};
+  const std::vector<int> indices{0, 1, 4, 3, 1, 2, 5, 4};
+  const auto tris = render::triangulatePolygons(offsets, indices);
+  EXPECT_EQ(tris.size(), 12u);
+  const auto edges = render::polygonEdges(offsets, indices);
+  EXPECT_EQ(edges.size(), 14u) << "7 unique edges: the shared one once, no diagonals";
+  render::Points3f p(6, 3);
+  p << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0;
+  const render::Points3f n = render::vertexNormals(p, tris);
+  for (int v = 0; v < 6; ++v) EXPECT_NEAR(n(v, 2), 1.0f, 1e-5) << v;
+}
+
+TEST(Renderer, UploadsAreLazyAndDrivenByDirtyFlags) {
+  render::NullRenderer r;
+  render::MeshData mesh;
+  mesh.triangles = {0, 1, 2};
+  mesh.edges = {0, 1, 1, 2, 2, 0};
+  render::Points3f p(3, 3);
+  p << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  mesh.setPositions(p);
+  mesh.setColors(render::Points3f::Ones(3, 3));
+  render::PointLayer pts;
+  pts.positions = p;
+  pts.colors = p;
+  render::ViewContent c;
+  c.mesh = &mesh;
+  c.points.push_back(&pts);
+  r.drawView({0, 0, 10, 10}, render::OrbitCamera{}, c, {});
+  EXPECT_EQ(r.uploadStats().uploads, 7) << "5 mesh fields + 2 point fields the first time";
+  r.drawView({0, 0, 10, 10}, render::OrbitCamera{}, c, {});
+  EXPECT_EQ(r.uploadStats().uploads, 7) << "nothing changed, nothing uploaded";
+  mesh.setColors(render::Points3f::Zero(3, 3));
+  r.drawView({0, 0, 10, 10}, render::OrbitCamera{}, c, {});
+  EXPECT_EQ(r.uploadStats().uploads, 8) << "a new colouring uploads colours only";
+  EXPECT_EQ(mesh.dirty, 0u);
+}
+
+TEST(Picking, HitsTheNearestTriangleAndMarker) {
+  render::Points3f p(6, 3);
+  // Two parallel triangles facing +z, the front one at z = 1.
+  p << -1, -1, 0, 1, -1, 0, 0, 1, 0, -1, -1, 1, 1, -1, 1, 0, 1, 1;
+  const std::vector<uint32_t> tris{0, 1, 2, 3, 4, 5};
+  render::Ray ray{Eigen::Vector3f(0.9f, -0.9f, 10), Eigen::Vector3f(0, 0, -1)};
+  const studio::MeshHit hit = studio::pickMesh(p, tris, ray);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_EQ(hit.triangle, 1);
+  EXPECT_EQ(hit.vertex, 4) << "the corner nearest the hit point";
+  EXPECT_NEAR(hit.distance, 9.0f, 1e-4);
+  ray.origin = Eigen::Vector3f(5, 5, 10);
+  EXPECT_FALSE(studio::pickMesh(p, tris, ray).hit);
+
+  render::OrbitCamera cam;
+  cam.frame(Eigen::Vector3f::Zero(), 2.0f);
+  render::Points3f markers(3, 3);
+  markers << 0, 0, 0, std::nanf(""), 0, 0, 1, 0, 0;
+  Eigen::Vector3f s;
+  ASSERT_TRUE(cam.project(markers.row(2).transpose(), 400, 400, s));
+  EXPECT_EQ(studio::pickMarker(markers, cam, 400, 400, s.x() + 2, s.y(), 6.0f), 2);
+  EXPECT_EQ(studio::pickMarker(markers, cam, 400, 400, 200, 200, 6.0f), 0);
+  EXPECT_EQ(studio::pickMarker(markers, cam, 400, 400, 5, 5, 6.0f), -1);
+}
+
+TEST(Shaders, AreEmbeddedAtBuildTime) {
+  for (const std::string name : {"mesh.vert.glsl", "mesh.frag.glsl", "points.vert.glsl", "points.frag.glsl",
+                                 "lines.vert.glsl", "lines.frag.glsl"}) {
+    const std::string text = render::shaderSource(name);
+    EXPECT_EQ(text.rfind("#version 330 core", 0), 0u) << name;
+  }
+  EXPECT_THROW(render::shaderSource("missing.glsl"), std::runtime_error);
+}
+
+TEST(Session, RoundTripsAndFallsBackToRelativePaths) {
+  TempDir tmp;
+  const fs::path project = tmp.path / "project";
+  fs::create_directories(project / "rig");
+  std::ofstream(project / "take.csv") << "frame,marker,x,y,z\n";
+  std::ofstream(project / "map.csv") << "marker,vertex\n";
+  studio::Session s;
+  s.source.demo = false;
+  s.source.rig = (project / "rig").string();
+  s.source.take = (project / "take.csv").string();
+  s.source.map = (project / "map.csv").string();
+  s.params.ks = 0.37;
+  s.params.kt = 2.5;
+  s.params.bp.maxSweeps = 9;
+  s.params.bp.damping = 0.25;
+  s.camera.yaw = 0.5f;
+  s.camera.distance = 42.0f;
+  s.camera.target = Eigen::Vector3f(1, 2, 3);
+  s.view.mode = ui::ViewMode::Compare;
+  s.view.coloring = ui::Coloring{ui::ColoringKind::Weight, "jawOpen"};
+  s.view.layers.errors = false;
+  s.playback.frame = 77;
+  const std::string file = (project / "s.blendmap.json").string();
+  studio::saveSessionFile(s, file);
+  studio::Session r = studio::loadSessionFile(file);
+  EXPECT_EQ(r.source, s.source);
+  EXPECT_DOUBLE_EQ(r.params.ks, 0.37);
+  EXPECT_DOUBLE_EQ(r.params.kt, 2.5);
+  EXPECT_EQ(r.params.bp.maxSweeps, 9);
+  EXPECT_DOUBLE_EQ(r.params.bp.damping, 0.25);
+  EXPECT_TRUE(r.hasCamera);
+  EXPECT_FLOAT_EQ(r.camera.yaw, 0.5f);
+  EXPECT_FLOAT_EQ(r.camera.distance, 42.0f);
+  EXPECT_FLOAT_EQ(r.camera.target.z(), 3.0f);
+  EXPECT_EQ(r.view.mode, ui::ViewMode::Compare);
+  EXPECT_EQ(r.view.coloring, s.view.coloring);
+  EXPECT_FALSE(r.view.layers.errors);
+  EXPECT_EQ(r.playback.frame, 77);
+  EXPECT_TRUE(studio::missingFiles(r.source).empty());
+
+  // The whole project folder moves: the relative paths find the files again.
+  const fs::path moved = tmp.path / "moved";
+  fs::rename(project, moved);
+  studio::Session m = studio::loadSessionFile((moved / "s.blendmap.json").string());
+  EXPECT_EQ(fs::path(m.source.take), moved / "take.csv");
+  EXPECT_TRUE(studio::missingFiles(m.source).empty());
+
+  // Only the session moves: the files are reported missing, by kind and path.
+  fs::rename(moved / "s.blendmap.json", tmp.path / "alone.json");
+  fs::remove_all(moved);
+  studio::Session lost = studio::loadSessionFile((tmp.path / "alone.json").string());
+  const auto missing = studio::missingFiles(lost.source);
+  ASSERT_EQ(missing.size(), 3u);
+  EXPECT_EQ(missing[0].rfind("rig ", 0), 0u);
+  EXPECT_NE(missing[1].find("take.csv"), std::string::npos);
+}
+
+TEST(Session, MalformedFilesAreErrorsNamingTheFile) {
+  TempDir tmp;
+  const std::string bad = (tmp.path / "bad.json").string();
+  std::ofstream(bad) << "{\"format\": \"something else\"}";
+  try {
+    studio::loadSessionFile(bad);
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not a blendmap-studio session"), std::string::npos) << e.what();
+  }
+  std::ofstream(bad) << "{\"format\": \"blendmap-studio session\", \"view\": {\"coloring\": \"rainbow\"}}";
+  EXPECT_THROW(studio::loadSessionFile(bad), core::Error);
+  std::ofstream(bad) << "{ not json";
+  EXPECT_THROW(studio::loadSessionFile(bad), core::Error);
+  EXPECT_THROW(studio::loadSessionFile((tmp.path / "absent.json").string()), core::Error);
+}
+
+TEST(RecentFiles, MostRecentFirstWithoutDuplicatesAndPersisted) {
+  TempDir tmp;
+  const std::string file = (tmp.path / "cfg" / "recent.json").string();
+  {
+    studio::RecentFiles r(file, 3);
+    r.add("/a");
+    r.add("/b");
+    r.add("/a");
+    r.add("/c");
+    r.add("/d");
+    EXPECT_EQ(r.list(), (std::vector<std::string>{"/d", "/c", "/a"}));
+    r.save();
+  }
+  studio::RecentFiles again(file, 3);
+  EXPECT_EQ(again.list(), (std::vector<std::string>{"/d", "/c", "/a"}));
+}
