@@ -32,9 +32,14 @@ inline T pairObjective(T gaa, T gab, T gbb, T ba, T bb, T c, T wa, T wb) {
 
 template <typename T>
 inline PairFit<T> fitPosePair(T gaa, T gab, T gbb, T ba, T bb, T c, WeightDomain domain = WeightDomain::Simplex) {
-  const T tiny = T(1e-12) * (gaa + gbb + T(1e-30));
+  // Scale-free thresholds (no absolute constant: a rig in metres and one in micrometres behave alike).
+  const T tiny = T(1e-12) * (gaa + gbb);
   const T det = gaa * gbb - gab * gab;
-  if (det > tiny * (gaa + gbb)) {
+  // A Gram rounded to T knows det only to about eps * Gaa * Gbb. Below a safe multiple of that, d_a and d_b are
+  // numerically parallel: the stationary point is rounding noise (yet may look feasible), and since the minimisers
+  // then form a line that meets the boundary, a boundary point is optimal.
+  const T kappa = std::max(T(1e-12), T(64) * std::numeric_limits<T>::epsilon());
+  if (det > kappa * gaa * gbb) {
     const T wa = (gbb * ba - gab * bb) / det;
     const T wb = (gaa * bb - gab * ba) / det;
     const bool feasible = domain == WeightDomain::Simplex ? (wa >= T(0) && wb >= T(0) && wa + wb <= T(1))

@@ -77,6 +77,7 @@ Take readTakeCsv(const std::string& path, const TakeLoadOptions& options) {
     long frame;
     int marker;
     double x, y, z;
+    size_t line;  ///< 1-based, for errors found after parsing
   };
   std::vector<Sample> samples;
   std::unordered_map<std::string, int> markerIndex;
@@ -112,7 +113,7 @@ Take readTakeCsv(const std::string& path, const TakeLoadOptions& options) {
     } else {
       m = it->second;
     }
-    samples.push_back({frame, m, xyz[0], xyz[1], xyz[2]});
+    samples.push_back({frame, m, xyz[0], xyz[1], xyz[2], l + 1});
   }
   if (samples.empty()) throw Error(path + ": the take has a header but no samples");
   long first = samples[0].frame, last = samples[0].frame;
@@ -125,8 +126,8 @@ Take readTakeCsv(const std::string& path, const TakeLoadOptions& options) {
   for (const auto& s : samples) {
     auto& P = take.positions[s.frame - first];
     if (!std::isnan(P(s.marker, 0)))
-      throw Error(path + ": marker '" + take.markerNames[s.marker] + "' appears twice in frame " +
-                  std::to_string(s.frame));
+      throw Error(path + ":" + std::to_string(s.line) + ": marker '" + take.markerNames[s.marker] +
+                  "' appears twice in frame " + std::to_string(s.frame));
     P.row(s.marker) << s.x, s.y, s.z;
   }
   take.validate();

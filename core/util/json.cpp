@@ -1,5 +1,6 @@
 #include "core/util/json.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -91,11 +92,31 @@ class Parser {
     fail(std::string("unexpected character '") + c + "'");
   }
   Json parseNumber() {
-    const char* begin = s_.c_str() + pos_;
-    char* end = nullptr;
-    double v = std::strtod(begin, &end);
-    if (end == begin) fail("malformed number");
-    pos_ += static_cast<size_t>(end - begin);
+    // JSON's grammar, checked before strtod (which would also take inf, nan, hex and leading zeros):
+    // -? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?
+    auto digit = [&](size_t i) { return i < s_.size() && s_[i] >= '0' && s_[i] <= '9'; };
+    size_t i = pos_;
+    if (i < s_.size() && s_[i] == '-') ++i;
+    if (!digit(i)) fail("malformed number");
+    if (s_[i] == '0') {
+      ++i;
+      if (digit(i)) fail("malformed number (leading zero)");
+    } else {
+      while (digit(i)) ++i;
+    }
+    if (i < s_.size() && s_[i] == '.') {
+      if (!digit(++i)) fail("malformed number");
+      while (digit(i)) ++i;
+    }
+    if (i < s_.size() && (s_[i] == 'e' || s_[i] == 'E')) {
+      ++i;
+      if (i < s_.size() && (s_[i] == '+' || s_[i] == '-')) ++i;
+      if (!digit(i)) fail("malformed number");
+      while (digit(i)) ++i;
+    }
+    const double v = std::strtod(s_.substr(pos_, i - pos_).c_str(), nullptr);
+    if (!std::isfinite(v)) fail("number out of range");
+    pos_ = i;
     return Json(v);
   }
   std::string parseString() {
@@ -122,6 +143,8 @@ class Parser {
         case 't': out += '\t'; break;
         case 'u': {
           if (pos_ + 4 > s_.size()) fail("a \\u escape is cut short");
+          for (size_t k = pos_; k < pos_ + 4; ++k)
+            if (!std::isxdigit(static_cast<unsigned char>(s_[k]))) fail("a \\u escape needs four hex digits");
           unsigned code = static_cast<unsigned>(std::strtoul(s_.substr(pos_, 4).c_str(), nullptr, 16));
           pos_ += 4;
           if (code < 0x80) {
