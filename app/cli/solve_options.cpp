@@ -7,12 +7,18 @@ namespace blendmap::app {
 
 void declareSolveOptions(Args& a) {
   a.option("preset", "PATH", "JSON file of option values (e.g. assets/presets/paper.json); flags given win")
-      .option("solver", "bp|independent|global",
-              "bp: the paper's BP; independent: Pighin & Lewis baseline; global: bounded least squares, all poses",
+      .option("solver", "bp|independent|global|sets",
+              "bp: the paper's BP; independent: Pighin & Lewis baseline; global: bounded least squares, all poses;\n"
+              "                            sets: BP over pruned lists of --set-size poses per feature (a variant)",
               "bp")
       .option("ks", "X", "spatial smoothness weight k_s (normalised cost units)", "0.1")
       .option("kt", "Y", "temporal smoothness weight k_t", "0.1")
       .option("global-kt", "L", "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)", "0")
+      .option("set-size", "K", "sets: poses per pose set (2..4)", "3")
+      .option("set-candidates", "C", "sets: poses kept per feature by the ranking fit (candidates: their K-subsets)",
+              "8")
+      .option("refit", "", "re-solve the chosen sets' weights jointly so the blended mesh fits the markers (box)")
+      .option("refit-mu", "M", "refit: pull towards the per-patch weights (normalised units)", "0.01")
       .option("max-sweeps", "N", "cap on BP forward+backward sweeps per frame", "6")
       .option("tolerance", "T", "BP stops when no message changes by more than T", "1e-4")
       .option("damping", "D", "BP message damping in [0, 1)", "0")
@@ -44,6 +50,14 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   job.params.bp.tolerance = a.number("tolerance", 1e-4, 0.0, 1e6);
   job.params.bp.damping = a.number("damping", 0.0, 0.0, 0.999);
   job.params.bp.warmStart = !a.has("cold-start");
+  job.params.sets.setSize = static_cast<int>(a.integer("set-size", 3, 2, 4));
+  job.params.sets.candidatePoses = static_cast<int>(a.integer("set-candidates", 8, 2, 64));
+  job.params.refit.enabled = a.has("refit");
+  job.params.refit.regularisation = a.number("refit-mu", 0.01, 0.0, 1e6);
+  if (a.has("weights")) {
+    const std::string sw = a.str("weights");
+    job.params.sets.domain = sw == "simplex" ? core::WeightDomain::Simplex : core::WeightDomain::Box;
+  }
   const std::string w = a.str("weights", "simplex");
   if (w == "simplex") job.setup.cost.domain = core::WeightDomain::Simplex;
   else if (w == "box") job.setup.cost.domain = core::WeightDomain::Box;

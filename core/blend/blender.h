@@ -51,12 +51,13 @@ class Blender {
   int dominantFeature(int v) const;
   /// Gaussian sigma used, rig units.
   double sigma() const { return sigma_; }
-
- private:
+  /// Calls f(feature, phi) for every feature contributing to vertex v (phi sums to 1 over them).
   template <typename F>
   void forEachWeight(int v, F&& f) const {
     for (int k = offsets_[v]; k < offsets_[v + 1]; ++k) f(features_[k], phi_[k]);
   }
+
+ private:
   const Rig& rig_;
   double sigma_ = 1.0;
   std::vector<int> offsets_;   ///< #V+1

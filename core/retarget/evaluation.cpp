@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/metrics/pose_set_metrics.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {
@@ -27,6 +28,7 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
   MetricsAccumulator acc(rig.neutral, rig.movingVertices());
   ev.curves.setZero(nf, rig.numPoses());
   std::vector<std::vector<int>> labels;
+  std::vector<std::vector<uint64_t>> masks;  // pose-set solvers
   labels.reserve(nf);
   const bool global = solution.params.solver == SolverKind::Global;
   const int np = rig.numPoses();
@@ -46,6 +48,12 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
     std::fill(active.begin(), active.end(), 0);
     if (fs.globalWeights.size() == np) {
       for (int p = 0; p < np; ++p) active[p] = fs.globalWeights[p] > kActivePoseWeight;
+    } else if (!fs.sets.empty()) {
+      for (size_t j = 0; j < fs.sets.poses.size(); ++j)
+        if (fs.sets.weights[j] > kActivePoseWeight) active[fs.sets.poses[j]] = 1;
+      std::vector<uint64_t> m(fs.sets.numFeatures());
+      for (size_t i = 0; i < m.size(); ++i) m[i] = fs.sets.mask(static_cast<int>(i));
+      masks.push_back(std::move(m));
     } else {
       for (size_t i = 0; i < fs.weights.labels.size(); ++i) {
         const int l = fs.weights.labels[i];
@@ -62,7 +70,8 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
   }
   acc.finish(ev.metrics);
   // Labels, flips and pose sets do not apply to the global solve: those metrics stay kNone.
-  if (!global) labelMetrics(labels, r.graph(), r.labels(), ev.metrics);
+  if (!masks.empty() && static_cast<int>(masks.size()) == nf) poseSetMetrics(masks, r.graph(), ev.metrics);
+  else if (!global) labelMetrics(labels, r.graph(), r.labels(), ev.metrics);
   ev.metrics.activePosesPerFrame = nf ? activeSum / nf : TakeMetrics::kNone;
   ev.blendMs = ms;
   return ev;

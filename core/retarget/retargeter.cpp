@@ -22,6 +22,7 @@ std::string solverName(SolverKind kind) {
     case SolverKind::Independent: return "independent";
     case SolverKind::Bp: return "bp";
     case SolverKind::Global: return "global";
+    case SolverKind::PoseSets: return "sets";
   }
   return "?";
 }
@@ -30,7 +31,8 @@ SolverKind parseSolverKind(const std::string& name) {
   if (name == "bp") return SolverKind::Bp;
   if (name == "independent") return SolverKind::Independent;
   if (name == "global") return SolverKind::Global;
-  throw Error("unknown solver '" + name + "' (use bp, independent or global)");
+  if (name == "sets") return SolverKind::PoseSets;
+  throw Error("unknown solver '" + name + "' (use bp, independent, global or sets)");
 }
 
 int TakeSolution::numSolved() const {
@@ -66,6 +68,9 @@ Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> marker
   costs_ = std::make_unique<PatchCostModel>(rig, featureVertices_, graph_, setup.cost);
   blender_ = std::make_unique<Blender>(rig, topology_, featureVertices_, setup.blend);
   global_ = std::make_unique<GlobalSolver>(rig, featureVertices_, costs_->sigma2());
+  poseSets_ = std::make_unique<PoseSetSolver>(*costs_, graph_);
+  movingVertices_ = rig.movingVertices();
+  refit_ = std::make_unique<BlendRefit>(rig, *blender_, featureVertices_, costs_->sigma2());
   cache_.resize(take.numFrames());
 }
 
@@ -180,6 +185,7 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
     throw Error("k_s and k_t must be finite and non-negative (got " + std::to_string(params.ks) + ", " +
                 std::to_string(params.kt) + ")");
   if (params.solver == SolverKind::Global) return solveGlobalFrame(frame, previous, params);
+  if (params.solver == SolverKind::PoseSets) return solvePoseSetFrame(frame, previous, params, visitor);
   auto costs = frameCosts(frame);
   FrameSolution out;
   static const std::vector<int> none;
@@ -197,6 +203,15 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
     out.stats = bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, out.weights.labels, visitor, frame);
   }
   computeWeights(frame, *costs, previous, out);
+  if (params.refit.enabled) {
+    // The pairs stay; only their weights are re-solved so that the blend fits the markers.
+    PoseSetWeights sets = poseSetsFromPairs(labels(), out.weights);
+    refit_->refit(featureDisplacements(frame), sets, params.refit);
+    for (int i = 0; i < numFeatures(); ++i) {
+      out.weights.wa[i] = sets.weights[2 * i];
+      out.weights.wb[i] = sets.weights[2 * i + 1];
+    }
+  }
   out.energy = frameEnergy(labels(), graph_, costs->unary.data(), out.weights.labels, prevLabels, params.ks, params.kt);
   out.solved = true;
   return out;
@@ -238,12 +253,44 @@ void Retargeter::blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) co
     out = rig_.evaluate(frame.globalWeights);
     return;
   }
+  if (!frame.sets.empty()) {
+    blendPoseSets(rig_, *blender_, frame.sets, out);
+    return;
+  }
   blender_->blend(labels(), frame.weights, out);
 }
 
 Eigen::VectorXd Retargeter::poseCurves(const FrameSolution& frame) const {
   if (frame.globalWeights.size() > 0) return frame.globalWeights;
+  if (!frame.sets.empty()) return meanPoseSetWeights(rig_, *blender_, frame.sets, movingVertices_);
   return blender_->meanPoseWeights(labels(), frame.weights);
+}
+
+FrameSolution Retargeter::solvePoseSetFrame(int frame, const FrameSolution* previous, const SolveParams& params,
+                                            SolveVisitor* visitor) {
+  auto costs = frameCosts(frame);  // the projection is shared with the pair solvers' cache
+  std::vector<uint64_t> prev;
+  if (previous && previous->solved && previous->sets.k == params.sets.setSize) {
+    prev.resize(numFeatures());
+    for (int i = 0; i < numFeatures(); ++i) prev[i] = previous->sets.mask(i);
+  }
+  const SetFrameCosts setCosts = poseSets_->frameCosts(costs->projection, prev, params.sets);
+  FrameSolution out;
+  double energy = 0.0;
+  out.sets = poseSets_->solve(setCosts, prev, params.ks, params.kt, params.bp, &out.stats, &energy, visitor, frame);
+  const int nf = numFeatures(), k = out.sets.k;
+  for (int i = 0; i < nf; ++i) {
+    if (costs->projection.present[i] != 0 || !previous || !previous->solved || prev.empty() ||
+        previous->sets.mask(i) != out.sets.mask(i))
+      continue;
+    // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
+    for (int q = 0; q < k; ++q) out.sets.weights[static_cast<size_t>(i) * k + q] = previous->sets.weights[static_cast<size_t>(i) * k + q];
+  }
+  if (params.refit.enabled) refit_->refit(featureDisplacements(frame), out.sets, params.refit);
+  out.weights = dominantPairs(labels(), out.sets);
+  out.energy.unary = energy;  // the whole set energy (unary + temporal + spatial) is reported as one number
+  out.solved = true;
+  return out;
 }
 
 FrameSolution Retargeter::solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const {

@@ -19,7 +19,10 @@
 #include "core/cost/patch_costs.h"
 #include "core/graph/feature_graph.h"
 #include "core/graph/mesh_topology.h"
+#include "core/blend/pose_set_weights.h"
+#include "core/retarget/blend_refit.h"
 #include "core/retarget/global_solver.h"
+#include "core/retarget/pose_set_solver.h"
 #include "core/rig/rig.h"
 #include "core/solve/bp_solver.h"
 #include "core/solve/energy.h"
@@ -32,6 +35,7 @@ enum class SolverKind {
   Independent,  ///< Pighin & Lewis 2006: each feature's best pose set alone
   Bp,           ///< Ma, Fyffe & Debevec 2008: causal loopy BP with spatial and temporal Hamming costs
   Global,       ///< global bounded least squares: one weight in [0, 1] per pose for the whole face (global_solver.h)
+  PoseSets,     ///< variant: BP over pruned per-feature lists of 3- or 4-pose sets (pose_set_solver.h)
 };
 std::string solverName(SolverKind kind);
 SolverKind parseSolverKind(const std::string& name);
@@ -57,6 +61,8 @@ struct SolveParams {
   double kt = 0.1;  ///< temporal smoothness weight k_t
   BpOptions bp;     ///< sweeps, tolerance, damping, warm start
   GlobalSolveOptions global;  ///< SolverKind::Global: temporal weight, bounds, active-pose threshold
+  PoseSetOptions sets;        ///< SolverKind::PoseSets: set size, candidates, weight domain
+  BlendRefitOptions refit;    ///< any local solver: re-solve the chosen sets' weights so the blend fits (off)
 };
 
 /// One frame's result: labels and weights per feature, the energy reached and BP statistics.
@@ -66,9 +72,13 @@ struct SolveParams {
 /// poses (largest w_p |delta_p(v_i)|) and their global weights; blending, curves and metrics use `globalWeights`.
 /// For Global, `stats.sweeps` counts active-set iterations and `energy` holds the data term (unary) and lambda_t
 /// term (temporal).
+///
+/// SolverKind::PoseSets fills `sets` (k poses per feature); `weights` then hold each feature's two heaviest poses
+/// (dominantPairs) for displays, and blending, curves and metrics use `sets`.
 struct FrameSolution {
   FeatureWeights weights;
   Eigen::VectorXd globalWeights;  ///< P weights (SolverKind::Global), empty otherwise
+  PoseSetWeights sets;            ///< pose sets of k poses (SolverKind::PoseSets), empty otherwise
   EnergyTerms energy;
   BpFrameStats stats;
   bool solved = false;
@@ -144,10 +154,14 @@ class Retargeter {
   Eigen::VectorXd poseCurves(const FrameSolution& frame) const;
   /// The global solver over this Retargeter's features.
   const GlobalSolver& globalSolver() const { return *global_; }
+  const PoseSetSolver& poseSetSolver() const { return *poseSets_; }
+  const BlendRefit& blendRefit() const { return *refit_; }
 
  private:
   void computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous, FrameSolution& out) const;
   FrameSolution solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const;
+  FrameSolution solvePoseSetFrame(int frame, const FrameSolution* previous, const SolveParams& params,
+                                  SolveVisitor* visitor);
   const Rig& rig_;
   const Take& take_;
   RetargetSetup setup_;
@@ -160,6 +174,9 @@ class Retargeter {
   std::unique_ptr<PatchCostModel> costs_;
   std::unique_ptr<Blender> blender_;
   std::unique_ptr<GlobalSolver> global_;
+  std::unique_ptr<PoseSetSolver> poseSets_;
+  std::vector<int> movingVertices_;  ///< Rig::movingVertices(), for pose curves
+  std::unique_ptr<BlendRefit> refit_;
 
   mutable std::mutex cacheMutex_;
   std::vector<std::shared_ptr<const FrameCosts>> cache_;

@@ -136,4 +136,28 @@ BoundedQpStats solveBoundedQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g
   return stats;
 }
 
+int solveBoundedQpGaussSeidel(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lo,
+                              const Eigen::VectorXd& hi, Eigen::VectorXd& w, int maxSweeps, double tolerance) {
+  const Eigen::Index n = g.size();
+  if (w.size() != n) w = Eigen::VectorXd::Zero(n);
+  w = w.cwiseMax(lo).cwiseMin(hi);
+  Eigen::VectorXd Hw = H * w;  // kept up to date as coordinates move
+  int sweep = 0;
+  for (; sweep < maxSweeps; ++sweep) {
+    double moved = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double hii = H(i, i);
+      if (!(hii > 0.0)) continue;
+      const double target = std::clamp(w[i] - (Hw[i] - g[i]) / hii, lo[i], hi[i]);
+      const double d = target - w[i];
+      if (d == 0.0) continue;
+      w[i] = target;
+      Hw.noalias() += d * H.col(i);
+      moved = std::max(moved, std::fabs(d));
+    }
+    if (moved <= tolerance) return sweep + 1;
+  }
+  return sweep;
+}
+
 }  // namespace blendmap::core

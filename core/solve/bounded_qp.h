@@ -36,6 +36,12 @@ struct BoundedQpStats {
 BoundedQpStats solveBoundedQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lo,
                               const Eigen::VectorXd& hi, Eigen::VectorXd& w, const BoundedQpOptions& options = {});
 
+/// The same problem by projected Gauss-Seidel (coordinate descent with clamping), for larger problems (hundreds of
+/// unknowns) where an approximate minimiser is enough: each sweep costs O(n^2) and decreases q; H must have a
+/// positive diagonal. Stops after `maxSweeps` or when no weight moves by more than `tolerance`. Returns the sweeps.
+int solveBoundedQpGaussSeidel(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lo,
+                              const Eigen::VectorXd& hi, Eigen::VectorXd& w, int maxSweeps, double tolerance);
+
 /// q(w) = 1/2 w^T H w - g^T w.
 double boundedQpObjective(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& w);
 

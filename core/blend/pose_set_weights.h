@@ -1,0 +1,42 @@
+#pragma once
+// Per-feature pose sets of any size (up to kMaxSetSize poses) with their weights, and blending them over the mesh.
+//
+// The paper's labels are pairs {a, b} (FeatureWeights); the variants of pose_set_solver.h choose sets of three or
+// four poses, and the blend-aware refit (blend_refit.h) re-solves the weights of any sets. Blending is method.md's:
+// W_p(v) = sum_i phi_i(v) w_{i,p}, output P0(v) + sum_p W_p(v) delta_p(v), with the Blender's phi.
+// A set is also a bit mask of its poses (pose p -> bit p), which needs P <= 64 (ICT-FaceKit: 57).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/blend/blender.h"
+#include "core/cost/label_set.h"
+#include "core/rig/rig.h"
+
+namespace blendmap::core {
+
+/// One frame's pose sets: feature i uses poses[i*k .. i*k+k) (ascending) with weights[i*k .. i*k+k).
+struct PoseSetWeights {
+  int k = 0;                   ///< poses per set (0 = empty: not used)
+  std::vector<int16_t> poses;  ///< F * k pose indices
+  std::vector<float> weights;  ///< F * k weights
+  bool empty() const { return k == 0; }
+  int numFeatures() const { return k ? static_cast<int>(poses.size()) / k : 0; }
+  /// Bit mask of feature i's poses (P <= 64).
+  uint64_t mask(int i) const;
+};
+
+/// The paper's pair labels and weights as pose sets of two.
+PoseSetWeights poseSetsFromPairs(const LabelSet& labels, const FeatureWeights& w);
+/// Each feature's two heaviest poses (ties: lower index) as a pair label with their weights, for displays and files
+/// that only know pairs.
+FeatureWeights dominantPairs(const LabelSet& labels, const PoseSetWeights& sets);
+
+/// The blended mesh (#V by 3, rig units).
+void blendPoseSets(const Rig& rig, const Blender& blender, const PoseSetWeights& sets, Eigen::MatrixXd& out);
+/// Every pose's blended weight W_p averaged over `vertices` (P values): the curves an animator keys.
+Eigen::VectorXd meanPoseSetWeights(const Rig& rig, const Blender& blender, const PoseSetWeights& sets,
+                                   const std::vector<int>& vertices);
+
+}  // namespace blendmap::core

@@ -1,0 +1,59 @@
+#include "core/retarget/blend_refit.h"
+
+#include <cmath>
+
+#include "core/solve/bounded_qp.h"
+
+namespace blendmap::core {
+
+BlendRefit::BlendRefit(const Rig& rig, const Blender& blender, const std::vector<int>& featureVertices, double sigma2)
+    : rig_(rig), sigma2_(sigma2), vertices_(featureVertices) {
+  phi_.resize(featureVertices.size());
+  for (size_t m = 0; m < featureVertices.size(); ++m)
+    blender.forEachWeight(featureVertices[m], [&](int i, float p) {
+      if (p > 0.0f) phi_[m].emplace_back(i, p);
+    });
+}
+
+int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& o) const {
+  const int nf = static_cast<int>(vertices_.size()), k = sets.k;
+  const int n = nf * k;
+  int present = 0;
+  for (int m = 0; m < nf; ++m) present += !std::isnan(displacement(m, 0));
+  if (present == 0 || n == 0) return 0;
+  const double s = 1.0 / (present * sigma2_);
+  const double mu = o.regularisation / nf;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n), x0(n);
+  for (int j = 0; j < n; ++j) x0[j] = sets.weights[j];
+  std::vector<int> cols;
+  Eigen::MatrixXd J;
+  for (int m = 0; m < nf; ++m) {
+    if (std::isnan(displacement(m, 0))) continue;
+    const int v = vertices_[m];
+    cols.clear();
+    for (const auto& [i, p] : phi_[m])
+      for (int q = 0; q < k; ++q) cols.push_back(i * k + q);
+    J.resize(3, static_cast<Eigen::Index>(cols.size()));
+    int c = 0;
+    for (const auto& [i, p] : phi_[m])
+      for (int q = 0; q < k; ++q, ++c)
+        J.col(c) = p * rig_.deltas[sets.poses[static_cast<size_t>(i) * k + q]].row(v).transpose();
+    const Eigen::Vector3d r = displacement.row(m).transpose();
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd Jtr = J.transpose() * r;
+    for (size_t a = 0; a < cols.size(); ++a) {
+      g[cols[a]] += 2.0 * s * Jtr[a];
+      for (size_t b = 0; b < cols.size(); ++b) H(cols[a], cols[b]) += 2.0 * s * JtJ(a, b);
+    }
+  }
+  H.diagonal().array() += 2.0 * mu;
+  g += 2.0 * mu * x0;
+  Eigen::VectorXd x = x0;
+  const Eigen::VectorXd lo = Eigen::VectorXd::Zero(n), hi = Eigen::VectorXd::Ones(n);
+  const int sweeps = solveBoundedQpGaussSeidel(H, g, lo, hi, x, o.maxSweeps, o.tolerance);
+  for (int j = 0; j < n; ++j) sets.weights[j] = static_cast<float>(x[j]);
+  return sweeps;
+}
+
+}  // namespace blendmap::core
