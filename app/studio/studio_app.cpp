@@ -531,18 +531,7 @@ void StudioApp::update(double now) {
   }
   playback_.frame = std::clamp(playback_.frame, 0, nf - 1);
 
-  // Viewports.
-  const bool baselineFirst = view_.mode == ui::ViewMode::Independent;
-  if (slots_[0].baseline != baselineFirst) {
-    slots_[0].baseline = baselineFirst;
-    slots_[0].builtDoc = nullptr;
-  }
-  if (!slots_[1].baseline) {
-    slots_[1].baseline = true;
-    slots_[1].builtDoc = nullptr;
-  }
-  for (int i = 0; i < numViews(); ++i) updateSlot(slots_[i]);
-  model_.colorBar = slots_[0].bar;
+  refreshViews();
   updateModels(now);
   updateInspector();
 
@@ -583,6 +572,21 @@ void StudioApp::update(double now) {
       model_.statusLine = std::string("autosave failed: ") + e.what();
     }
   }
+}
+
+void StudioApp::refreshViews() {
+  if (!doc_) return;
+  const bool baselineFirst = view_.mode == ui::ViewMode::Independent;
+  if (slots_[0].baseline != baselineFirst) {
+    slots_[0].baseline = baselineFirst;
+    slots_[0].builtDoc = nullptr;
+  }
+  if (!slots_[1].baseline) {
+    slots_[1].baseline = true;
+    slots_[1].builtDoc = nullptr;
+  }
+  for (int i = 0; i < numViews(); ++i) updateSlot(slots_[i]);
+  model_.colorBar = slots_[0].bar;
 }
 
 render::ViewContent StudioApp::content(int i) {

@@ -64,6 +64,9 @@ class StudioApp : public ui::Actions {
 
   /// Once per UI frame, before the panels are drawn. `now` is in seconds on a steady clock.
   void update(double now);
+  /// Rebuilds what the viewports show if a panel changed it this frame (a slider's re-solved visible frame, a new
+  /// colouring), so the change is drawn in the same frame. Cheap when nothing changed.
+  void refreshViews();
 
   // The plain state the panels edit in place.
   ui::ViewState& view() { return view_; }

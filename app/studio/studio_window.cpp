@@ -118,6 +118,16 @@ int runStudioWindow(StudioOptions options, const WindowOptions& w) {
           app.requestQuit();
         }
         const double now = nowSeconds();
+        // --measure: a k_s change lands at the start of a frame, as a slider's does during that frame's UI pass.
+        if (w.measure && meas.phase == Measurement::Phase::Latency && !meas.awaitingFrame &&
+            now - meas.lastChangeTime > 0.4) {
+          core::SolveParams p = app.editParams();
+          p.ks = meas.changes % 2 ? p.ks / 1.7 : p.ks * 1.7;
+          meas.changeStart = nowSeconds();
+          app.setParams(p);  // the visible frame is re-solved here, on the UI thread
+          meas.visibleMs.push_back(app.model().lastVisibleSolveMs);
+          meas.awaitingFrame = true;
+        }
         app.update(now);
         if (headless && !app.startupError().empty()) {
           std::cerr << "blendmap-studio: " << app.startupError() << "\n";
@@ -149,6 +159,7 @@ int runStudioWindow(StudioOptions options, const WindowOptions& w) {
           r.width = static_cast<int>(r.width * sx), r.height = static_cast<int>(r.height * sy);
         }
         app.setViewRects(rects);
+        app.refreshViews();  // a panel's change this frame is drawn this frame
         ImGui::Render();
         renderer->beginFrame(fbW, fbH, Eigen::Vector3f(0.09f, 0.09f, 0.11f));
         for (int i = 0; i < app.numViews() && i < static_cast<int>(rects.size()); ++i)
@@ -221,7 +232,7 @@ int runStudioWindow(StudioOptions options, const WindowOptions& w) {
               break;
             case P::Latency:
               if (meas.awaitingFrame) {
-                // The frame showing the new solution has been drawn; finish it and count the swap.
+                // This frame shows the new solution: present it, wait for the GPU, and stop the clock.
                 glfwSwapBuffers(window);
                 glFinish();
                 meas.latencyMs.push_back(1000.0 * (nowSeconds() - meas.changeStart));
@@ -229,15 +240,6 @@ int runStudioWindow(StudioOptions options, const WindowOptions& w) {
                 meas.lastChangeTime = nowSeconds();
                 if (++meas.changes >= 6) meas.phase = P::WaitIdle;
                 continue;  // already swapped
-              }
-              if (now - meas.lastChangeTime > 0.4) {
-                core::SolveParams p = app.editParams();
-                p.ks = meas.changes % 2 ? p.ks / 1.7 : p.ks * 1.7;
-                meas.changeStart = nowSeconds();
-                app.setParams(p);  // visible frame re-solved here, on the UI thread
-                meas.visibleMs.push_back(app.model().lastVisibleSolveMs);
-                app.update(nowSeconds());  // the viewport picks up the new frame
-                meas.awaitingFrame = true;
               }
               break;
             case P::WaitIdle:
