@@ -6,7 +6,9 @@
 // the temporal term is a unary theta_i(s) = R_i(s) + k_t S(s, t'_i). Messages m_ij(t) = min_s [h(s) + k_s S(s, t)],
 // h = theta_i + sum_{k in nb(i)\j} m_ki, use the O(L + P) form (bp_message.h) and are normalised to min 0. The
 // schedule is a forward sweep over features in index order followed by a backward sweep, each feature sending all
-// its messages from the latest beliefs; this is exact on chains and trees after one forward+backward pass. Sweeps
+// its messages from the latest beliefs. On a chain numbered in order one forward+backward pass is exact; other trees
+// and numberings need more passes (each half-sweep moves information at least one edge, so at most the tree's
+// diameter in half-sweeps), after which messages stop changing and the result is exact. Sweeps
 // repeat until the largest message change falls below `tolerance` or `maxSweeps` is reached. Messages persist in
 // the solver, so the next frame (or a re-solve of the same frame after k_s changes) starts warm.
 

@@ -248,6 +248,44 @@ TEST(BpSolver, OneSweepIsExactOnIndexOrderedChains) {
   EXPECT_LT(ties, checked / 10 + 1);
 }
 
+int treeDiameter(int F, const Edges& edges) {
+  const FeatureGraph g = graphFromEdges(F, edges);
+  int best = 0;
+  for (int s = 0; s < F; ++s) {
+    std::vector<int> d(F, -1), queue = {s};
+    d[s] = 0;
+    for (size_t q = 0; q < queue.size(); ++q)
+      for (int n : g.neighbours[queue[q]])
+        if (d[n] < 0) d[n] = d[queue[q]] + 1, queue.push_back(n);
+    best = std::max(best, *std::max_element(d.begin(), d.end()));
+  }
+  return best;
+}
+
+TEST(BpSolver, TreesNeedAtMostHalfTheirDiameterInSweeps) {
+  // Each half-sweep makes at least one more level of messages final, so ceil(diameter / 2) forward+backward sweeps
+  // are exact on any tree in any numbering (bp_solver.h).
+  Rng rng(14);
+  int checked = 0, ties = 0;
+  for (int P = 3; P <= 5; ++P)
+    for (int F = 3; F <= (P == 5 ? 5 : 7); ++F)
+      for (int rep = 0; rep < 8; ++rep) {
+        const Edges edges = rep % 4 == 0 ? [&] {
+          std::vector<int> zigzag;
+          for (int a = 0, b = F - 1; a <= b; ++a, --b) {
+            zigzag.push_back(a);
+            if (a != b) zigzag.push_back(b);
+          }
+          return chain(F, zigzag);
+        }()
+                                         : randomTree(rng, F, true);
+        BpOptions o;
+        o.maxSweeps = (treeDiameter(F, edges) + 1) / 2;
+        expectExactOnTree({"tree", P, F, edges}, rng, o, rep % 2 == 1, checked, ties);
+      }
+  EXPECT_LT(ties, checked / 10 + 1);
+}
+
 TEST(BpSolver, ExactOnTreesWithTextbookMessages) {
   Rng rng(3);
   BpOptions o;
