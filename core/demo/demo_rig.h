@@ -52,6 +52,12 @@ struct DemoRigOptions {
 /// jawRight, jawForward, mouthClose, mouthPucker, mouthFunnel, mouthLeft, mouthRight, mouthRollLower, mouthRollUpper,
 /// mouthShrugLower, mouthShrugUpper. Every _R pose (and jawRight, mouthRight) is the exact mirror image (x -> -x) of
 /// its left twin, and the neutral is exactly mirror-symmetric.
+///
+/// At full weight: jawOpen turns the jaw 15 degrees about an axis near the ears (lower lip down ~1.7 cm, chin ~3 cm,
+/// upper lip still); mouthSmile pulls the corner ~1 cm up, back and out; eyeBlink brings the upper lid down over the
+/// eyeball onto the lower one (~0.75 cm); brows move 0.4-0.65 cm. mouthClose follows ARKit ("closure of the lips
+/// independent of jaw position"): at the same weight as jawOpen it exactly cancels the lip gap, so on its own it
+/// pushes the lower lip up into the upper one and is meant to be driven together with jawOpen.
 Rig makeDemoRig(const DemoRigOptions& options = {});
 
 /// A procedural facial performance for `rig`: a frames by rig.numPoses() matrix of weights in [0, 1], one row per
