@@ -7,5 +7,7 @@ namespace blendmap::app {
 int runRetarget(int argc, char** argv);
 int runSynth(int argc, char** argv);
 int runDemo(int argc, char** argv);
+int runEval(int argc, char** argv);
+int runFitMap(int argc, char** argv);
 
 }  // namespace blendmap::app

@@ -15,7 +15,9 @@ const char* kUsage =
     "commands:\n"
     "  retarget   solve a take on a rig and write labels, curves, a PC2 mesh cache and a report\n"
     "  synth      drive a rig with Live Link Face curves and write a marker take with ground truth\n"
-    "  demo       run the whole pipeline on the embedded demo rig and take\n\n"
+    "  demo       run the whole pipeline on the embedded demo rig and take\n"
+    "  eval       run takes x solvers x parameter sweeps and write result tables and plots\n"
+    "  fit-map    make a marker map: align a take to the rig from a few landmarks and snap every marker\n\n"
     "`blendmap <command> --help` lists a command's options.\n";
 
 int run(int argc, char** argv) {
@@ -32,6 +34,8 @@ int run(int argc, char** argv) {
     if (cmd == "retarget") return blendmap::app::runRetarget(argc, argv);
     if (cmd == "synth") return blendmap::app::runSynth(argc, argv);
     if (cmd == "demo") return blendmap::app::runDemo(argc, argv);
+    if (cmd == "eval") return blendmap::app::runEval(argc, argv);
+    if (cmd == "fit-map") return blendmap::app::runFitMap(argc, argv);
     if (cmd == "--version") {
       std::cout << "blendmap 0.1.0\n";
       return 0;

@@ -28,6 +28,9 @@ void declareSolveOptions(Args& a) {
       .option("graph", "geodesic|knn|mesh", "feature graph: geodesic Voronoi, k nearest, or mesh edges", "geodesic")
       .option("k", "N", "neighbours per feature for --graph knn", "6")
       .option("dense", "", "dense mode: every take marker is a vertex v<i>; mesh-edge graph; own-vertex blending")
+      .option("blend", "partition|per-pose", "partition: method.md's blend; per-pose: each pose averaged over the "
+              "features whose set holds it", "partition")
+      .option("consensus", "", "vertices on mesh parts without markers (teeth, eyes) take per-pose consensus weights")
       .option("blend-radius", "R", "blending Gaussian sigma, in units of the median marker spacing", "1")
       .option("neutral-frame", "N", "frame number of the neutral frame used for alignment", "first frame")
       .option("stable", "M1,M2,...", "markers used to remove head motion", "the markers poses move least")
@@ -66,6 +69,11 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   job.setup.graph.kind = core::parseGraphKind(a.str("graph", a.has("dense") ? "mesh" : "geodesic"));
   job.setup.graph.k = static_cast<int>(a.integer("k", 6, 1, 64));
   job.setup.blend.ownVertex = a.has("dense");
+  const std::string bm = a.str("blend", "partition");
+  if (bm == "partition") job.setup.poseBlend.mode = core::SetBlendMode::Partition;
+  else if (bm == "per-pose") job.setup.poseBlend.mode = core::SetBlendMode::PerPose;
+  else throw Error("--blend must be partition or per-pose (got '" + bm + "')");
+  job.setup.poseBlend.consensusOffSurface = a.has("consensus");
   job.setup.blend.radius = a.number("blend-radius", 1.0, 1e-3, 1e3);
   job.setup.alignment.neutralFrame = static_cast<int>(a.integer("neutral-frame", -1, -1, 1000000000));
   if (a.has("stable")) {

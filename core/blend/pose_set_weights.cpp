@@ -52,41 +52,4 @@ FeatureWeights dominantPairs(const LabelSet& labels, const PoseSetWeights& sets)
   return out;
 }
 
-void blendPoseSets(const Rig& rig, const Blender& blender, const PoseSetWeights& sets, Eigen::MatrixXd& out) {
-  const int nv = rig.numVertices(), k = sets.k;
-  out = rig.neutral;
-  for (int v = 0; v < nv; ++v) {
-    double x = 0, y = 0, z = 0;
-    blender.forEachWeight(v, [&](int i, float phi) {
-      for (int q = 0; q < k; ++q) {
-        const size_t at = static_cast<size_t>(i) * k + q;
-        const double c = phi * sets.weights[at];
-        if (c == 0.0) continue;
-        const auto& d = rig.deltas[sets.poses[at]];
-        x += c * d(v, 0);
-        y += c * d(v, 1);
-        z += c * d(v, 2);
-      }
-    });
-    out(v, 0) += x;
-    out(v, 1) += y;
-    out(v, 2) += z;
-  }
-}
-
-Eigen::VectorXd meanPoseSetWeights(const Rig& rig, const Blender& blender, const PoseSetWeights& sets,
-                                   const std::vector<int>& vertices) {
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(rig.numPoses());
-  const int k = sets.k;
-  for (int v : vertices)
-    blender.forEachWeight(v, [&](int i, float phi) {
-      for (int q = 0; q < k; ++q) {
-        const size_t at = static_cast<size_t>(i) * k + q;
-        out[sets.poses[at]] += phi * sets.weights[at];
-      }
-    });
-  if (!vertices.empty()) out /= static_cast<double>(vertices.size());
-  return out;
-}
-
 }  // namespace blendmap::core

@@ -1,9 +1,9 @@
 #pragma once
-// Per-feature pose sets of any size (up to kMaxSetSize poses) with their weights, and blending them over the mesh.
+// Per-feature pose sets of any size (up to four poses) with their weights.
 //
 // The paper's labels are pairs {a, b} (FeatureWeights); the variants of pose_set_solver.h choose sets of three or
-// four poses, and the blend-aware refit (blend_refit.h) re-solves the weights of any sets. Blending is method.md's:
-// W_p(v) = sum_i phi_i(v) w_{i,p}, output P0(v) + sum_p W_p(v) delta_p(v), with the Blender's phi.
+// four poses, and the blend-aware refit (blend_refit.h) re-solves the weights of any sets. pose_set_blender.h blends
+// them over the mesh.
 // A set is also a bit mask of its poses (pose p -> bit p), which needs P <= 64 (ICT-FaceKit: 57).
 
 #include <Eigen/Core>
@@ -32,11 +32,5 @@ PoseSetWeights poseSetsFromPairs(const LabelSet& labels, const FeatureWeights& w
 /// Each feature's two heaviest poses (ties: lower index) as a pair label with their weights, for displays and files
 /// that only know pairs.
 FeatureWeights dominantPairs(const LabelSet& labels, const PoseSetWeights& sets);
-
-/// The blended mesh (#V by 3, rig units).
-void blendPoseSets(const Rig& rig, const Blender& blender, const PoseSetWeights& sets, Eigen::MatrixXd& out);
-/// Every pose's blended weight W_p averaged over `vertices` (P values): the curves an animator keys.
-Eigen::VectorXd meanPoseSetWeights(const Rig& rig, const Blender& blender, const PoseSetWeights& sets,
-                                   const std::vector<int>& vertices);
 
 }  // namespace blendmap::core

@@ -6,14 +6,9 @@
 
 namespace blendmap::core {
 
-BlendRefit::BlendRefit(const Rig& rig, const Blender& blender, const std::vector<int>& featureVertices, double sigma2)
-    : rig_(rig), sigma2_(sigma2), vertices_(featureVertices) {
-  phi_.resize(featureVertices.size());
-  for (size_t m = 0; m < featureVertices.size(); ++m)
-    blender.forEachWeight(featureVertices[m], [&](int i, float p) {
-      if (p > 0.0f) phi_[m].emplace_back(i, p);
-    });
-}
+BlendRefit::BlendRefit(const Rig& rig, const PoseSetBlender& blender, const std::vector<int>& featureVertices,
+                       double sigma2)
+    : rig_(rig), blender_(blender), sigma2_(sigma2), vertices_(featureVertices) {}
 
 int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& o) const {
   const int nf = static_cast<int>(vertices_.size()), k = sets.k;
@@ -27,18 +22,19 @@ int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets,
   Eigen::VectorXd g = Eigen::VectorXd::Zero(n), x0(n);
   for (int j = 0; j < n; ++j) x0[j] = sets.weights[j];
   std::vector<int> cols;
+  std::vector<std::tuple<int, int, double>> coefs;
   Eigen::MatrixXd J;
   for (int m = 0; m < nf; ++m) {
     if (std::isnan(displacement(m, 0))) continue;
     const int v = vertices_[m];
+    blender_.coefficients(sets, v, coefs);
     cols.clear();
-    for (const auto& [i, p] : phi_[m])
-      for (int q = 0; q < k; ++q) cols.push_back(i * k + q);
-    J.resize(3, static_cast<Eigen::Index>(cols.size()));
+    J.resize(3, static_cast<Eigen::Index>(coefs.size()));
     int c = 0;
-    for (const auto& [i, p] : phi_[m])
-      for (int q = 0; q < k; ++q, ++c)
-        J.col(c) = p * rig_.deltas[sets.poses[static_cast<size_t>(i) * k + q]].row(v).transpose();
+    for (const auto& [i, q, coef] : coefs) {
+      cols.push_back(i * k + q);
+      J.col(c++) = coef * rig_.deltas[sets.poses[static_cast<size_t>(i) * k + q]].row(v).transpose();
+    }
     const Eigen::Vector3d r = displacement.row(m).transpose();
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd Jtr = J.transpose() * r;

@@ -5,7 +5,7 @@
 // The paper fits each patch's weights on its own and blends them afterwards (method.md, "Blending"); at a marker the
 // blended displacement is then a phi-weighted mix of several patches' fits, none of which was fitted to it alone.
 // With the pose sets fixed, the blended displacement at feature marker m is linear in all set weights x_{i,q}:
-//   u_m(x) = sum_i phi_i(v_m) sum_q x_{i,q} delta_{p(i,q)}(v_m),
+//   u_m(x) = sum_i phi_i(v_m) sum_q x_{i,q} delta_{p(i,q)}(v_m)   (or the PerPose blend's coefficients),
 // so we solve, per frame, the box-bounded least squares
 //   minimise  (1 / (M sigma^2)) sum_m |u_m(x) - r_m|^2  +  (mu / F) sum_{i,q} (x_{i,q} - x0_{i,q})^2,  0 <= x <= 1
 // over the F * k weights, with x0 the per-patch weights (the regulariser keeps weights that no marker sees where the
@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/blend/pose_set_weights.h"
+#include "core/blend/pose_set_blender.h"
 
 namespace blendmap::core {
 
@@ -31,18 +31,18 @@ struct BlendRefitOptions {
 
 class BlendRefit {
  public:
-  /// `featureVertices[i]` is feature i's vertex; phi comes from `blender` (built on the same features). The rig and
-  /// blender must outlive the refit.
-  BlendRefit(const Rig& rig, const Blender& blender, const std::vector<int>& featureVertices, double sigma2);
+  /// `featureVertices[i]` is feature i's vertex; the blend being fitted is `blender`'s (built on the same features).
+  /// The rig and blender must outlive the refit.
+  BlendRefit(const Rig& rig, const PoseSetBlender& blender, const std::vector<int>& featureVertices, double sigma2);
 
   /// Refits `sets` in place for one frame; `displacement` is F by 3 (NaN rows missing). Returns the sweeps run.
   int refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& options) const;
 
  private:
   const Rig& rig_;
+  const PoseSetBlender& blender_;
   double sigma2_ = 1.0;
   std::vector<int> vertices_;
-  std::vector<std::vector<std::pair<int, float>>> phi_;  ///< per feature marker: contributing features and phi
 };
 
 }  // namespace blendmap::core

@@ -70,7 +70,8 @@ Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> marker
   global_ = std::make_unique<GlobalSolver>(rig, featureVertices_, costs_->sigma2());
   poseSets_ = std::make_unique<PoseSetSolver>(*costs_, graph_);
   movingVertices_ = rig.movingVertices();
-  refit_ = std::make_unique<BlendRefit>(rig, *blender_, featureVertices_, costs_->sigma2());
+  setBlender_ = std::make_unique<PoseSetBlender>(rig, topology_, *blender_, featureVertices_, setup.poseBlend);
+  refit_ = std::make_unique<BlendRefit>(rig, *setBlender_, featureVertices_, costs_->sigma2());
   cache_.resize(take.numFrames());
 }
 
@@ -254,7 +255,11 @@ void Retargeter::blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) co
     return;
   }
   if (!frame.sets.empty()) {
-    blendPoseSets(rig_, *blender_, frame.sets, out);
+    setBlender_->blend(frame.sets, out);
+    return;
+  }
+  if (!setup_.poseBlend.isDefault()) {
+    setBlender_->blend(poseSetsFromPairs(labels(), frame.weights), out);
     return;
   }
   blender_->blend(labels(), frame.weights, out);
@@ -262,7 +267,9 @@ void Retargeter::blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) co
 
 Eigen::VectorXd Retargeter::poseCurves(const FrameSolution& frame) const {
   if (frame.globalWeights.size() > 0) return frame.globalWeights;
-  if (!frame.sets.empty()) return meanPoseSetWeights(rig_, *blender_, frame.sets, movingVertices_);
+  if (!frame.sets.empty()) return setBlender_->meanPoseWeights(frame.sets, movingVertices_);
+  if (!setup_.poseBlend.isDefault())
+    return setBlender_->meanPoseWeights(poseSetsFromPairs(labels(), frame.weights), movingVertices_);
   return blender_->meanPoseWeights(labels(), frame.weights);
 }
 

@@ -46,6 +46,7 @@ struct RetargetSetup {
   FeatureGraphOptions graph;    ///< how features are connected
   CostOptions cost;             ///< normalisation and weight domain
   BlendOptions blend;           ///< how feature weights spread over the mesh
+  PoseSetBlendOptions poseBlend;  ///< variants of the blend (per-pose normalisation, consensus off the surface)
   /// Take markers that are not features (held out for validation); they are still aligned and measured.
   std::vector<int> excludedMarkers;
   /// Upper bound on memory for cached unary costs; older frames are evicted and recomputed when needed.
@@ -156,6 +157,7 @@ class Retargeter {
   const GlobalSolver& globalSolver() const { return *global_; }
   const PoseSetSolver& poseSetSolver() const { return *poseSets_; }
   const BlendRefit& blendRefit() const { return *refit_; }
+  const PoseSetBlender& poseSetBlender() const { return *setBlender_; }
 
  private:
   void computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous, FrameSolution& out) const;
@@ -176,6 +178,7 @@ class Retargeter {
   std::unique_ptr<GlobalSolver> global_;
   std::unique_ptr<PoseSetSolver> poseSets_;
   std::vector<int> movingVertices_;  ///< Rig::movingVertices(), for pose curves
+  std::unique_ptr<PoseSetBlender> setBlender_;
   std::unique_ptr<BlendRefit> refit_;
 
   mutable std::mutex cacheMutex_;

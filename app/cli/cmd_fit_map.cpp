@@ -1,0 +1,93 @@
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/eval/face_render.h"
+#include "core/rig/rig_io.h"
+#include "core/synth/synth.h"
+#include "core/take/map_fit.h"
+#include "core/take/marker_map_edit.h"
+#include "core/take/take_io.h"
+#include "core/util/error.h"
+
+namespace blendmap::app {
+
+int runFitMap(int argc, char** argv) {
+  Args a(
+      "fit-map",
+      "blendmap fit-map --rig <rig> --take <take> --landmarks <landmarks.csv> [--landmark-json <vertex_indices.json>]\n"
+      "                        [--candidates 0-6705] [--frame N] [--refine N] --out <map.csv> [--overlay <png>]",
+      "Makes a marker map for a take whose markers were never on the rig: a similarity transform fitted on a few\n"
+      "named landmark markers (marker,vertex or marker,landmark rows) takes the chosen frame onto the rig neutral,\n"
+      "and every marker snaps to the nearest candidate vertex. Writes marker,vertex CSV and optionally an overlay.");
+  a.option("rig", "PATH", "rig folder or rig.json")
+      .option("take", "PATH", "marker take (CSV, TRC, Maya ASCII .ma, C3D)")
+      .option("landmarks", "PATH", "CSV marker,vertex or marker,landmark (landmark: index into --landmark-json)")
+      .option("landmark-json", "PATH", "ICT-FaceKit vertex_indices.json (its idx_to_landmark_verts)")
+      .option("candidates", "RANGES", "vertices markers may snap to, e.g. 0-6705", "every vertex")
+      .option("frame", "N", "frame number of the take used (a neutral expression)", "first frame")
+      .option("refine", "N", "rounds of refitting the similarity on all snapped markers", "0")
+      .option("keep-landmark-vertices", "", "landmark markers take their listed vertex instead of snapping")
+      .option("out", "PATH", "output marker map CSV")
+      .option("overlay", "PATH", "PNG: the rig neutral with the aligned markers (dots) and their vertices (rings)")
+      .option("quiet", "", "print nothing but errors");
+  if (!a.parse(argc, argv, 2)) {
+    std::cout << a.help();
+    return 0;
+  }
+  const core::Rig rig = core::loadRig(a.required("rig"));
+  const core::Take take = core::loadTake(a.required("take"));
+  std::vector<int> landmarkVertices;
+  if (a.has("landmark-json")) landmarkVertices = core::readIctLandmarkVertices(a.str("landmark-json"));
+  core::MapFitOptions o;
+  o.landmarks = core::readMapLandmarks(a.required("landmarks"), landmarkVertices, rig.numVertices());
+  if (a.has("candidates")) o.candidates = core::parseVertexRanges(a.str("candidates"), rig.numVertices());
+  o.frame = static_cast<int>(a.integer("frame", -1, -1, 1000000000));
+  o.refineIterations = static_cast<int>(a.integer("refine", 0, 0, 100));
+  o.keepLandmarkVertices = a.has("keep-landmark-vertices");
+  const std::string out = a.required("out");
+  const core::MapFitResult r = core::fitMarkerMap(take, rig, o);
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "made by blendmap fit-map: %zu landmarks, scale %.6g, landmark RMS %.4g rig units, refine %d",
+                o.landmarks.size(), r.scale, r.landmarkRms, o.refineIterations);
+  core::saveMarkerMap(r.map, out, buf);
+  if (a.has("overlay")) {
+    FaceView view;
+    view.width = 620, view.height = 720;
+    view.lastVertex =
+        o.candidates.empty() ? rig.numVertices() - 1 : *std::max_element(o.candidates.begin(), o.candidates.end());
+    std::vector<MarkerDot> dots;
+    for (size_t m = 0; m < r.aligned.size(); ++m) {
+      dots.push_back({rig.neutral.row(r.map.vertices[m]).transpose(), {20, 60, 220}, 4.0, true});
+      dots.push_back({r.aligned[m], {230, 30, 30}, 2.2, false, r.map.markers[m]});
+    }
+    for (const auto& l : o.landmarks)
+      dots.push_back({rig.neutral.row(l.vertex).transpose(), {20, 170, 40}, 2.0, false});
+    Image front = renderFace(rig, rig.neutral, {}, dots, view, rig.neutral);
+    view.yawDegrees = 60;
+    for (auto& d : dots) d.label.clear();
+    Image side = renderFace(rig, rig.neutral, {}, dots, view, rig.neutral);
+    Image both(front.width() * 2, front.height() + 24);
+    both.paste(front, 0, 24);
+    both.paste(side, front.width(), 24);
+    both.text(6, 6, "red: aligned markers  blue rings: snapped vertices  green: landmark vertices", {0, 0, 0});
+    both.writePng(a.str("overlay"));
+  }
+  if (!a.has("quiet")) {
+    std::printf("blendmap fit-map: %d markers, %zu landmarks, scale %.5g, landmark RMS %.4g rig units\n",
+                take.numMarkers(), o.landmarks.size(), r.scale, r.landmarkRms);
+    double worst = 0;
+    for (size_t m = 0; m < r.snapDistance.size(); ++m) {
+      std::printf("  %-18s -> vertex %5d  (snap %.3f)\n", r.map.markers[m].c_str(), r.map.vertices[m],
+                  r.snapDistance[m]);
+      worst = std::max(worst, r.snapDistance[m]);
+    }
+    std::printf("  largest snap distance %.3f rig units; wrote %s\n", worst, out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace blendmap::app

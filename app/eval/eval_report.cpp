@@ -1,0 +1,63 @@
+#include "app/eval/eval_report.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace blendmap::app {
+
+namespace {
+std::string f(const char* fmt, double v) {
+  if (!std::isfinite(v)) return "—";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+}  // namespace
+
+std::string runsTableMarkdown(const EvalTake& take, const std::vector<EvalRun>& runs) {
+  const bool truth = !take.truth.empty();
+  bool heldout = false;
+  for (const auto& r : runs) heldout |= std::isfinite(r.metrics.heldoutMarkerRms);
+  std::string out = "| variant | options | label flips | edge disc. | poses/frame | active poses/frame |";
+  std::string rule = "|---|---|---|---|---|---|";
+  if (truth) out += " dense RMS | dense / do-nothing | jitter ratio |", rule += "---|---|---|";
+  if (heldout) out += " held-out marker RMS |", rule += "---|";
+  out += " marker RMS | solve ms/frame |\n";
+  rule += "---|---|\n";
+  out += rule;
+  for (const auto& r : runs) {
+    const auto& m = r.metrics;
+    out += "| " + r.variant.name + " | `" + r.variant.options + "` | ";
+    if (!r.error.empty()) {
+      out += "failed: " + r.error + " |\n";
+      continue;
+    }
+    out += f("%.4f", m.labelFlips) + " | " + f("%.3f", m.edgeDiscontinuity) + " | " + f("%.2f", m.posesPerFrame) +
+           " | " + f("%.2f", m.activePosesPerFrame) + " |";
+    if (truth)
+      out += " " + f("%.4f", m.denseRms) + " | " + f("%.3f", m.denseRms / m.denseRmsDoNothing) + " | " +
+             f("%.2f", m.jitterRatio) + " |";
+    if (heldout) out += " " + f("%.4f", m.heldoutMarkerRms) + " |";
+    out += " " + f("%.4f", m.markerRms) + " | " + f("%.1f", r.solveMsPerFrame) + " |\n";
+  }
+  return out;
+}
+
+std::string runsCsv(const std::vector<EvalRun>& runs) {
+  std::string out =
+      "take,family,variant,sweep,label_flips,edge_discontinuity,poses_per_frame,active_poses_per_frame,dense_rms,"
+      "dense_rms_do_nothing,jitter_ratio,heldout_marker_rms,marker_rms,solve_ms_per_frame,unary_ms_per_frame,"
+      "options,error\n";
+  auto g = [](double v) { return std::isfinite(v) ? f("%.6g", v) : std::string(); };
+  for (const auto& r : runs) {
+    const auto& m = r.metrics;
+    out += r.take + "," + r.variant.family + "," + r.variant.name + "," + g(r.variant.sweep) + "," + g(m.labelFlips) +
+           "," + g(m.edgeDiscontinuity) + "," + g(m.posesPerFrame) + "," + g(m.activePosesPerFrame) + "," +
+           g(m.denseRms) + "," + g(m.denseRmsDoNothing) + "," + g(m.jitterRatio) + "," + g(m.heldoutMarkerRms) + "," +
+           g(m.markerRms) + "," + g(r.solveMsPerFrame) + "," + g(r.unaryMsPerFrame) + ",\"" + r.variant.options +
+           "\",\"" + r.error + "\"\n";
+  }
+  return out;
+}
+
+}  // namespace blendmap::app

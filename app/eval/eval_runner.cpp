@@ -1,0 +1,69 @@
+#include "app/eval/eval_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "app/cli/args.h"
+#include "app/cli/solve_options.h"
+#include "core/retarget/evaluation.h"
+#include "core/util/error.h"
+
+namespace blendmap::app {
+
+core::RetargetJob parseVariantOptions(const std::string& options) {
+  std::istringstream in(options);
+  std::vector<std::string> words{"blendmap", "retarget"};
+  for (std::string w; in >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  Args a("retarget", "variant options", "");
+  declareSolveOptions(a);
+  a.parse(static_cast<int>(argv.size()), argv.data(), 2);
+  core::RetargetJob job;
+  readSolveOptions(a, job);
+  return job;
+}
+
+EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& t, const EvalVariant& v, const EvalInspect& inspect) {
+  EvalRun run;
+  run.variant = v;
+  run.take = t.name;
+  try {
+    core::RetargetJob job = parseVariantOptions(t.baseOptions + " " + v.options);
+    core::RetargetSetup setup = job.setup;
+    for (int m : core::holdoutMarkers(t.take.numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
+    setup.threads = 2;
+    core::Retargeter r(rig, t.take, t.vertices, setup);
+    if (job.params.solver != core::SolverKind::Global) r.precompute();
+    const int nf = r.numFrames();
+    run.unaryMsPerFrame = r.unaryMsTotal() / std::max(1, nf);
+    core::TakeSolution sol;
+    r.solve(job.params, sol);
+    run.solveMsPerFrame = sol.solveMs / std::max(1, nf);
+    run.labels = job.params.solver != core::SolverKind::Global;
+    std::vector<bool> heldOut(t.take.numMarkers(), false);
+    for (int m : setup.excludedMarkers) heldOut[m] = true;
+    run.frameHeldout.assign(nf, std::nan(""));
+    const core::Evaluation ev =
+        core::evaluate(r, sol, t.truth.empty() ? nullptr : &t.truth, [&](int f, const Eigen::MatrixXd& mesh) {
+          const Eigen::MatrixXd target = r.targetPositions(f);
+          double sq = 0.0;
+          int n = 0;
+          for (int m = 0; m < t.take.numMarkers(); ++m) {
+            if (!heldOut[m] || std::isnan(target(m, 0))) continue;
+            sq += (mesh.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();
+            ++n;
+          }
+          if (n) run.frameHeldout[f] = std::sqrt(sq / n);
+        });
+    run.metrics = ev.metrics;
+    run.frameFlips = ev.metrics.frameFlips;
+    if (inspect) inspect(r, sol);
+  } catch (const std::exception& e) {
+    run.error = e.what();
+  }
+  return run;
+}
+
+}  // namespace blendmap::app
