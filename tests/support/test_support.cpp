@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 namespace blendmap::test {
@@ -37,8 +38,11 @@ CommandResult runCommand(const std::string& command) {
 CommandResult runCli(const std::string& args) { return runCommand(std::string("'") + BLENDMAP_CLI + "' " + args); }
 
 std::string sharedDataDir() {
+  // ../shared/data beside the project's root, unless BLENDMAP_SHARED_DATA points elsewhere (a clone in another
+  // place can still run the real-data tests).
   std::error_code ec;
-  std::filesystem::path p(BLENDMAP_SHARED_DATA);
+  const char* env = std::getenv("BLENDMAP_SHARED_DATA");
+  std::filesystem::path p(env && *env ? env : BLENDMAP_SHARED_DATA);
   if (std::filesystem::is_directory(p / "ict-facekit", ec)) return std::filesystem::canonical(p, ec).string();
   return "";
 }

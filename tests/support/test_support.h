@@ -29,7 +29,7 @@ CommandResult runCli(const std::string& args);
 /// Runs any shell command, capturing stdout+stderr.
 CommandResult runCommand(const std::string& command);
 
-/// ../shared/data, or "" when the folder is absent (tests then GTEST_SKIP with a message).
+/// ../shared/data (or $BLENDMAP_SHARED_DATA), or "" when absent (tests then GTEST_SKIP with a message).
 std::string sharedDataDir();
 /// Path of the project's source tree.
 std::string sourceDir();
