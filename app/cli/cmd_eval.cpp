@@ -1,8 +1,10 @@
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/eval/eval_figures.h"
 #include "app/eval/eval_report.h"
 #include "app/eval/eval_takes.h"
 #include "app/eval/eval_variants.h"
@@ -22,11 +24,18 @@ int runEval(int argc, char** argv) {
       .option("livelink", "PATH", "Live Link Face CSV: adds the ICT-FaceKit + Live Link take (ground truth)")
       .option("animface", "DIR", "folder with JawMoCap.ma and EyebrowsMoCap.ma: adds the AnimFace takes")
       .option("map", "PATH", "marker map of the AnimFace markers on the rig", "assets/maps/animface_ict.csv")
+      .option("take", "PATH", "any other take file (markers v<index> or --take-map), named 'take' in the results")
+      .option("take-map", "PATH", "marker map for --take")
+      .option("take-truth", "PATH", "truth PC2 for --take (dense RMS)")
+      .option("take-options", "OPTIONS", "retarget options every variant gets on --take (e.g. \"--holdout 4\")")
       .option("takes", "LIST", "comma-separated subset of ict,ict_holdout,jaw,eyebrows", "all that are given")
       .option("variants", "PATH", "variants file (family ; name ; sweep ; options per line)", "the built-in list")
       .option("only", "LIST", "comma-separated families to run (e.g. bp,global)", "all")
       .option("stride", "N", "AnimFace: keep every N-th frame", "1")
       .option("holdout", "K", "AnimFace (and ict_holdout): hide every K-th marker", "5")
+      .option("featured", "LIST", "variants (names) shown over time and side by side",
+              "independent, bp k=0.1, the best global and the best other local variant")
+      .option("no-figures", "", "write the tables only")
       .option("out", "DIR", "output folder for the tables, CSV and plots")
       .option("quiet", "", "print nothing but errors");
   if (!a.parse(argc, argv, 2)) {
@@ -71,13 +80,24 @@ int runEval(int argc, char** argv) {
                                    dir + "/EyebrowsMoCap.ma", map, "NoseTop,NoseHead,NoseHead_L,NoseHead_R", holdout,
                                    stride));
   }
-  if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink and/or --animface)");
+  if (a.has("take"))
+    takes.push_back(fileTake(rig, a.str("take"), a.str("take-map"), a.str("take-truth"), a.str("take-options")));
+  if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink, --animface or --take)");
   std::filesystem::create_directories(outDir);
   std::vector<EvalRun> all;
   for (const auto& t : takes) {
     std::vector<EvalRun> runs;
+    std::vector<PoseSetPanel> panels;
+    const bool figures = !a.has("no-figures");
+    const int first = 0, last = rig.numVertices() > 9408 ? 9408 : rig.numVertices() - 1;  // ICT-FaceKit: face area
     for (const auto& v : variants) {
-      EvalRun r = runEvalVariant(rig, t, v);
+      EvalRun r = runEvalVariant(rig, t, v, [&](const core::Retargeter& rt, const core::TakeSolution& sol) {
+        if (!figures) return;
+        const int frame = expressiveFrame(rt);
+        panels.push_back(
+            {v.name, renderPoseSets(rt, sol, frame, first, last,
+                                    v.name + " (frame " + std::to_string(t.take.frameNumbers[frame]) + ")")});
+      });
       if (!quiet) {
         std::cout << t.name << "  " << v.name << ": ";
         if (!r.error.empty())
@@ -91,6 +111,28 @@ int runEval(int argc, char** argv) {
       runs.push_back(std::move(r));
     }
     core::writeFileAtomic(outDir + "/" + t.name + ".md", "## " + t.title + "\n\n" + runsTableMarkdown(t, runs));
+    if (figures) {
+      std::vector<std::string> featured;
+      if (a.has("featured")) {
+        featured = core::splitFields(a.str("featured"), ',');
+      } else {
+        const EvalRun *bestGlobal = nullptr, *bestLocal = nullptr;
+        for (const auto& r : runs) {
+          if (r.variant.name == "independent" || r.variant.name == "bp k=0.1") featured.push_back(r.variant.name);
+          const double e = takeError(t, r);
+          if (!std::isfinite(e)) continue;
+          if (!r.labels) {
+            if (!bestGlobal || e < takeError(t, *bestGlobal)) bestGlobal = &r;
+          } else if (r.variant.family != "bp" && r.variant.family != "independent") {
+            if (!bestLocal || e < takeError(t, *bestLocal)) bestLocal = &r;
+          }
+        }
+        if (bestLocal) featured.push_back(bestLocal->variant.name);
+        if (bestGlobal) featured.push_back(bestGlobal->variant.name);
+      }
+      for (const auto& f : writeTakeFigures(t, runs, featured, panels, outDir))
+        if (!quiet) std::cout << "  wrote " << outDir << "/" << f << "\n";
+    }
     all.insert(all.end(), runs.begin(), runs.end());
   }
   core::writeFileAtomic(outDir + "/runs.csv", runsCsv(all));

@@ -1,5 +1,7 @@
 #include "app/eval/eval_takes.h"
 
+#include "core/io/pc2.h"
+#include "core/retarget/evaluation.h"
 #include "core/synth/livelink.h"
 #include "core/synth/synth.h"
 #include "core/take/marker_map.h"
@@ -54,6 +56,23 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
   t.take = std::move(take);
   t.baseOptions = "--displacement take --holdout " + std::to_string(holdout);
   if (!stable.empty()) t.baseOptions += " --stable " + stable;
+  return t;
+}
+
+EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::string& mapPath,
+                  const std::string& truthPath, const std::string& baseOptions) {
+  EvalTake t;
+  t.name = "take";
+  t.title = takePath;
+  t.take = core::loadTake(takePath);
+  core::MarkerMap map;
+  if (!mapPath.empty()) map = core::readMarkerMap(mapPath, rig.numVertices());
+  t.vertices = core::resolveMarkerVertices(t.take, mapPath.empty() ? nullptr : &map, rig.numVertices());
+  if (!truthPath.empty()) {
+    t.truth = core::readPc2(truthPath);
+    core::checkTruth(t.truth, rig.numVertices(), t.take.numFrames(), truthPath);
+  }
+  t.baseOptions = baseOptions;
   return t;
 }
 

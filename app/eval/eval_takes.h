@@ -20,4 +20,8 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
                       const std::string& maPath, const std::string& mapPath, const std::string& stable, int holdout,
                       int stride);
 
+/// Any take file (markers named v<index> or a map), with an optional truth PC2; `baseOptions` as in EvalTake.
+EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::string& mapPath,
+                  const std::string& truthPath, const std::string& baseOptions);
+
 }  // namespace blendmap::app

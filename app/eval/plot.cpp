@@ -28,7 +28,7 @@ double niceStep(double range, int target) {
 
 Image renderPlot(const Plot& pl) {
   Image img(pl.width, pl.height);
-  const int left = 78, right = 190, top = 34, bottom = 52;
+  const int left = 78, right = 190, top = 46, bottom = 52;
   const int pw = pl.width - left - right, ph = pl.height - top - bottom;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   auto tx = [&](double x) { return pl.logX ? std::log10(std::max(x, 1e-300)) : x; };

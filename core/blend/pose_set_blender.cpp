@@ -14,7 +14,12 @@ PoseSetBlender::PoseSetBlender(const Rig& rig, const MeshTopology& topology, con
     const std::vector<int> comp = topology.components(&count);
     std::vector<char> hasFeature(count, 0);
     for (int v : featureVertices) hasFeature[comp[v]] = 1;
-    for (int v = 0; v < nv; ++v) offSurface_[v] = !hasFeature[comp[v]];
+    // Also the parts of the featured surface that no feature reaches within the blend's cut-off (3 sigma; the mouth
+    // socket behind the lips): method.md's blend gives them the nearest features in space.
+    std::vector<double> dist;
+    std::vector<int> owner;
+    geodesicVoronoi(topology, featureVertices, dist, owner, 3.0 * blender.sigma());
+    for (int v = 0; v < nv; ++v) offSurface_[v] = !hasFeature[comp[v]] || owner[v] < 0;
   }
   influence_.resize(nf, np);
   for (int i = 0; i < nf; ++i)

@@ -6,10 +6,10 @@
 //  - PerPose (variant): W_p(v) = sum_{i: p in t_i} phi_i(v) w_{i,p} / sum_{i: p in t_i} phi_i(v), each pose's weight
 //    averaged over the nearby features that chose it (0 where none did).
 //  - Consensus off the surface (variant): vertices on mesh parts that hold no feature (ICT-FaceKit: teeth, gums,
-//    mouth socket, eyeballs, lashes) are reached by no geodesic, and method.md's blend gives them the weights of the
-//    nearest features in space, mixing upper and lower lip. Instead they take one consensus weight per pose,
-//    c_p = sum_i a_{i,p} w_{i,p} / sum_i a_{i,p} with a_{i,p} = |delta_p(v_i)|^2 [p in t_i]: each pose's weight
-//    where it moves the markers most.
+//    eyeballs, lashes) or that no feature reaches along the surface within the blend's cut-off (the mouth socket)
+//    get, from method.md's blend, the weights of the nearest features in space, mixing upper and lower lip. Instead
+//    they take one consensus weight per pose, c_p = sum_i a_{i,p} w_{i,p} / sum_i a_{i,p} with a_{i,p} =
+//    |delta_p(v_i)|^2 [p in t_i]: each pose's weight where it moves the markers most.
 // Output vertex: P0(v) + sum_p W_p(v) delta_p(v).
 
 #include <Eigen/Core>

@@ -6,9 +6,9 @@
 
 namespace blendmap::core {
 
-BlendRefit::BlendRefit(const Rig& rig, const PoseSetBlender& blender, const std::vector<int>& featureVertices,
-                       double sigma2)
-    : rig_(rig), blender_(blender), sigma2_(sigma2), vertices_(featureVertices) {}
+BlendRefit::BlendRefit(const Rig& rig, const PoseSetBlender& blender, const FeatureGraph& graph,
+                       const std::vector<int>& featureVertices, double sigma2)
+    : rig_(rig), blender_(blender), graph_(graph), sigma2_(sigma2), vertices_(featureVertices) {}
 
 int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& o) const {
   const int nf = static_cast<int>(vertices_.size()), k = sets.k;
@@ -44,6 +44,16 @@ int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets,
     }
   }
   H.diagonal().array() += 2.0 * mu;
+  if (o.smoothness > 0.0) {
+    const double ls = 2.0 * o.smoothness / nf;
+    for (const auto& [i, j] : graph_.edges)
+      for (int q = 0; q < k; ++q)
+        for (int r = 0; r < k; ++r) {
+          if (sets.poses[static_cast<size_t>(i) * k + q] != sets.poses[static_cast<size_t>(j) * k + r]) continue;
+          const int a = i * k + q, b = j * k + r;
+          H(a, a) += ls, H(b, b) += ls, H(a, b) -= ls, H(b, a) -= ls;
+        }
+  }
   g += 2.0 * mu * x0;
   Eigen::VectorXd x = x0;
   const Eigen::VectorXd lo = Eigen::VectorXd::Zero(n), hi = Eigen::VectorXd::Ones(n);

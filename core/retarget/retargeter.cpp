@@ -71,7 +71,7 @@ Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> marker
   poseSets_ = std::make_unique<PoseSetSolver>(*costs_, graph_);
   movingVertices_ = rig.movingVertices();
   setBlender_ = std::make_unique<PoseSetBlender>(rig, topology_, *blender_, featureVertices_, setup.poseBlend);
-  refit_ = std::make_unique<BlendRefit>(rig, *setBlender_, featureVertices_, costs_->sigma2());
+  refit_ = std::make_unique<BlendRefit>(rig, *setBlender_, graph_, featureVertices_, costs_->sigma2());
   cache_.resize(take.numFrames());
 }
 
