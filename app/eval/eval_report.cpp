@@ -21,7 +21,7 @@ std::string runsTableMarkdown(const EvalTake& take, const std::vector<EvalRun>& 
   std::string out = "| variant | options | label flips | edge disc. | poses/frame | active poses/frame |";
   std::string rule = "|---|---|---|---|---|---|";
   if (truth) out += " dense RMS | dense / do-nothing | jitter ratio |", rule += "---|---|---|";
-  if (heldout) out += " held-out marker RMS |", rule += "---|";
+  if (heldout) out += " held-out marker RMS | held-out / do-nothing |", rule += "---|---|";
   out += " marker RMS | solve ms/frame |\n";
   rule += "---|---|\n";
   out += rule;
@@ -37,7 +37,8 @@ std::string runsTableMarkdown(const EvalTake& take, const std::vector<EvalRun>& 
     if (truth)
       out += " " + f("%.4f", m.denseRms) + " | " + f("%.3f", m.denseRms / m.denseRmsDoNothing) + " | " +
              f("%.2f", m.jitterRatio) + " |";
-    if (heldout) out += " " + f("%.4f", m.heldoutMarkerRms) + " |";
+    if (heldout)
+      out += " " + f("%.4f", m.heldoutMarkerRms) + " | " + f("%.3f", m.heldoutMarkerRms / r.heldoutDoNothing) + " |";
     out += " " + f("%.4f", m.markerRms) + " | " + f("%.1f", r.solveMsPerFrame) + " |\n";
   }
   return out;
@@ -46,7 +47,8 @@ std::string runsTableMarkdown(const EvalTake& take, const std::vector<EvalRun>& 
 std::string runsCsv(const std::vector<EvalRun>& runs) {
   std::string out =
       "take,family,variant,sweep,label_flips,edge_discontinuity,poses_per_frame,active_poses_per_frame,dense_rms,"
-      "dense_rms_do_nothing,jitter_ratio,heldout_marker_rms,marker_rms,solve_ms_per_frame,unary_ms_per_frame,"
+      "dense_rms_do_nothing,jitter_ratio,heldout_marker_rms,heldout_do_nothing,marker_rms,solve_ms_per_frame,unary_ms_"
+      "per_frame,"
       "options,error\n";
   auto g = [](double v) { return std::isfinite(v) ? f("%.6g", v) : std::string(); };
   for (const auto& r : runs) {
@@ -54,8 +56,8 @@ std::string runsCsv(const std::vector<EvalRun>& runs) {
     out += r.take + "," + r.variant.family + "," + r.variant.name + "," + g(r.variant.sweep) + "," + g(m.labelFlips) +
            "," + g(m.edgeDiscontinuity) + "," + g(m.posesPerFrame) + "," + g(m.activePosesPerFrame) + "," +
            g(m.denseRms) + "," + g(m.denseRmsDoNothing) + "," + g(m.jitterRatio) + "," + g(m.heldoutMarkerRms) + "," +
-           g(m.markerRms) + "," + g(r.solveMsPerFrame) + "," + g(r.unaryMsPerFrame) + ",\"" + r.variant.options +
-           "\",\"" + r.error + "\"\n";
+           g(r.heldoutDoNothing) + "," + g(m.markerRms) + "," + g(r.solveMsPerFrame) + "," + g(r.unaryMsPerFrame) +
+           ",\"" + r.variant.options + "\",\"" + r.error + "\"\n";
   }
   return out;
 }

@@ -45,6 +45,8 @@ EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& t, const EvalVarian
     std::vector<bool> heldOut(t.take.numMarkers(), false);
     for (int m : setup.excludedMarkers) heldOut[m] = true;
     run.frameHeldout.assign(nf, std::nan(""));
+    double nothingSq = 0.0;
+    long nothingN = 0;
     const core::Evaluation ev =
         core::evaluate(r, sol, t.truth.empty() ? nullptr : &t.truth, [&](int f, const Eigen::MatrixXd& mesh) {
           const Eigen::MatrixXd target = r.targetPositions(f);
@@ -53,11 +55,14 @@ EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& t, const EvalVarian
           for (int m = 0; m < t.take.numMarkers(); ++m) {
             if (!heldOut[m] || std::isnan(target(m, 0))) continue;
             sq += (mesh.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();
+            nothingSq += (rig.neutral.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();
             ++n;
+            ++nothingN;
           }
           if (n) run.frameHeldout[f] = std::sqrt(sq / n);
         });
     run.metrics = ev.metrics;
+    run.heldoutDoNothing = nothingN ? std::sqrt(nothingSq / nothingN) : std::nan("");
     run.frameFlips = ev.metrics.frameFlips;
     if (inspect) inspect(r, sol);
   } catch (const std::exception& e) {

@@ -41,6 +41,7 @@ struct EvalRun {
   double solveMsPerFrame = 0.0;  ///< solver time (unaries excluded), ms per frame
   double unaryMsPerFrame = 0.0;
   std::vector<double> frameHeldout;  ///< per frame held-out marker RMS (NaN where none present)
+  double heldoutDoNothing = 0.0;     ///< held-out marker RMS of the neutral mesh (the do-nothing reference)
   std::vector<int> frameFlips;       ///< per frame label changes
   std::string error;                 ///< non-empty when the run failed (the table says so)
 };

@@ -27,9 +27,20 @@ std::vector<EvalVariant> defaultVariants() {
     for (double k : ks)
       v.push_back({family + " k=" + num(k), family, options + " --ks " + num(k) + " --kt " + num(k), k});
   };
+  const std::string sets4 = "--solver sets --set-size 4 --set-candidates 6";
+  const std::string refit = " --refit --refit-mu 1 --refit-smooth 10";
   v.push_back({"independent", "independent", "--solver independent", 0.0});
-  sweep("bp", "--solver bp", {0.03, 0.1, 0.3, 1.0});
+  sweep("bp", "--solver bp", {0.03, 0.1, 0.3, 1.0});  // the paper
   sweep("bp box", "--solver bp --weights box", {0.1});
+  sweep("bp refit", "--solver bp --refit", {0.1});
+  sweep("bp consensus", "--solver bp --consensus", {0.1});
+  sweep("bp box per-pose consensus", "--solver bp --weights box --blend per-pose --consensus", {0.1});
+  sweep("sets3 per-pose consensus", "--solver sets --set-size 3 --blend per-pose --consensus", {0.1});
+  sweep("sets4", sets4, {0.1});
+  sweep("sets4 consensus", sets4 + " --consensus", {0.03, 0.1, 0.3});
+  sweep("sets4 per-pose consensus", sets4 + " --blend per-pose --consensus", {0.1});
+  sweep("sets4 consensus refit", sets4 + " --consensus" + refit, {0.1});
+  sweep("sets4 per-pose consensus refit", sets4 + " --blend per-pose --consensus" + refit, {0.03, 0.1, 0.3});
   for (double l : {0.0, 0.003, 0.01, 0.03, 0.1})
     v.push_back({"global lt=" + num(l), "global", "--solver global --global-kt " + num(l), l});
   return v;

@@ -9,8 +9,8 @@
 
 namespace blendmap::app {
 
-/// The default list: baseline, the paper's BP and its sweep over k = k_s = k_t, the global solve and its lambda_t
-/// sweep, and the local variants.
+/// The default list: the baseline, the paper's BP and its sweep over k = k_s = k_t, every local variant the research
+/// tried (those that failed too), and the global solve with its lambda_t sweep. Variants are named "<family> k=<k>".
 std::vector<EvalVariant> defaultVariants();
 /// Reads a variants file (errors name the file and line).
 std::vector<EvalVariant> readVariants(const std::string& path);
