@@ -11,7 +11,41 @@ std::string fmt(const char* f, double v) {
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
-Json num(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+Json num(double v) {
+  return std::isfinite(v) ? Json(v) : Json();
+}
+}  // namespace
+
+namespace {
+// Pose sets of three or four poses (SolverKind::PoseSets): the pair columns hold the set's first two poses, then
+// pose_c, wc (and pose_d, wd); w0 = 1 - the sum of all weights.
+std::string poseSetLabelsCsvText(const Retargeter& r, const TakeSolution& solution) {
+  const auto& rig = r.rig();
+  const int k = solution.frames[0].sets.k;
+  std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb,pose_c,wc";
+  if (k > 3) out += ",pose_d,wd";
+  out += "\n";
+  char buf[64];
+  for (int f = 0; f < r.numFrames(); ++f) {
+    const auto& s = solution.frames[f].sets;
+    for (int i = 0; i < r.numFeatures(); ++i) {
+      const int16_t* p = s.poses.data() + static_cast<size_t>(i) * k;
+      const float* w = s.weights.data() + static_cast<size_t>(i) * k;
+      double sum = 0.0;
+      for (int q = 0; q < k; ++q) sum += w[q];
+      out += std::to_string(r.take().frameNumbers[f]) + "," + r.take().markerNames[r.featureMarkers()[i]] + "," +
+             std::to_string(r.featureVertices()[i]) + "," + rig.poseNames[p[0]] + "," + rig.poseNames[p[1]];
+      std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%.6f", 1.0 - sum, w[0], w[1]);
+      out += buf;
+      for (int q = 2; q < k; ++q) {
+        std::snprintf(buf, sizeof buf, ",%.6f", w[q]);
+        out += "," + rig.poseNames[p[q]] + buf;
+      }
+      out += "\n";
+    }
+  }
+  return out;
+}
 }  // namespace
 
 std::string labelsCsvText(const Retargeter& r, const TakeSolution& solution) {
@@ -22,6 +56,7 @@ std::string labelsCsvText(const Retargeter& r, const TakeSolution& solution) {
   if (solution.params.solver == SolverKind::Global)
     // The global solve has no pose sets: one weight per pose for the whole face, written to curves.csv.
     return "# solver global: no pose sets; the per-frame pose weights are curves.csv\n" + out;
+  if (!solution.frames.empty() && solution.frames[0].sets.k > 2) return poseSetLabelsCsvText(r, solution);
   out.reserve(static_cast<size_t>(r.numFrames()) * r.numFeatures() * 64);
   char buf[64];
   for (int f = 0; f < r.numFrames(); ++f) {
@@ -177,7 +212,8 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
          fmt("%.4g", r.alignment().neutralRms) + " rig units, " + std::to_string(r.alignment().stableMarkers.size()) +
          " stable markers\n";
   out += "  marker RMS          " + fmt("%.5g", m.markerRms) + " rig units\n";
-  if (std::isfinite(m.heldoutMarkerRms)) out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units\n";
+  if (std::isfinite(m.heldoutMarkerRms))
+    out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units\n";
   if (m.hasTruth()) {
     out += "  dense RMS           " + fmt("%.5g", m.denseRms) + " rig units (do-nothing " +
            fmt("%.5g", m.denseRmsDoNothing) + ", ratio " + fmt("%.3f", m.denseRms / m.denseRmsDoNothing) + ")\n";
