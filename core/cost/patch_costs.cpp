@@ -2,9 +2,19 @@
 
 #include <cmath>
 
+#include "core/simd/kernels.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {
+
+namespace {
+// Copies the upper triangle into the lower one. The scalar QP reads G(a, q) with a < q; the vectorised kernels read
+// the same numbers down column a, so they must be exactly equal (Eigen's products are symmetric only up to rounding).
+void mirrorUpper(Eigen::MatrixXf& G) {
+  for (int q = 0; q < G.cols(); ++q)
+    for (int a = 0; a < q; ++a) G(q, a) = G(a, q);
+}
+}  // namespace
 
 PatchCostModel::PatchCostModel(const Rig& rig, const std::vector<int>& featureVertices, const FeatureGraph& graph,
                                const CostOptions& options)
@@ -26,11 +36,14 @@ PatchCostModel::PatchCostModel(const Rig& rig, const std::vector<int>& featureVe
     throw Error("no pose moves any of the features' vertices; the marker map or the rig is wrong (sigma^2 = 0)");
   patches_.resize(nf);
   G_.resize(nf);
+  diag_.resize(static_cast<size_t>(nf) * numPoses_);
   for (int i = 0; i < nf; ++i) {
     patches_[i] = graph.patch(i);
     Eigen::MatrixXd G = Eigen::MatrixXd::Zero(numPoses_, numPoses_);
     for (int j : patches_[i]) G.noalias() += D_[j].cast<double>().transpose() * D_[j].cast<double>();
     G_[i] = G.cast<float>();
+    mirrorUpper(G_[i]);
+    for (int p = 0; p < numPoses_; ++p) diag_[static_cast<size_t>(i) * numPoses_ + p] = G_[i](p, p);
   }
 }
 
@@ -67,6 +80,7 @@ FrameProjection PatchCostModel::project(const Eigen::MatrixXd& displacement) con
       Eigen::MatrixXf G = Eigen::MatrixXf::Zero(numPoses_, numPoses_);
       for (int j : patches_[i])
         if (have[j]) G.noalias() += D_[j].transpose() * D_[j];
+      mirrorUpper(G);
       out.gram[i] = static_cast<int>(out.partialGrams.size());
       out.partialGrams.push_back(std::move(G));
     }
@@ -80,6 +94,26 @@ float PatchCostModel::scale(const FrameProjection& frame, int i) const {
 }
 
 void PatchCostModel::unaryFeature(const FrameProjection& frame, int i, float* out) const {
+  const int L = labels_.size();
+  const float s = scale(frame, i);
+  if (s == 0.0f) {
+    std::fill(out, out + L, 0.0f);
+    return;
+  }
+  const Eigen::MatrixXf& G = gramOf(frame, i);
+  const float* diag = diag_.data() + static_cast<size_t>(i) * numPoses_;
+  float partialDiag[kMaxStackPoses];
+  std::vector<float> bigDiag;
+  if (frame.gram[i] >= 0) {
+    float* d = numPoses_ <= kMaxStackPoses ? partialDiag : (bigDiag.resize(numPoses_), bigDiag.data());
+    for (int p = 0; p < numPoses_; ++p) d[p] = G(p, p);
+    diag = d;
+  }
+  simd::kernels().pairCosts(G.data(), diag, frame.b.col(i).data(), frame.c[i], s, numPoses_,
+                            options_.domain == WeightDomain::Simplex, out);
+}
+
+void PatchCostModel::unaryFeatureReference(const FrameProjection& frame, int i, float* out) const {
   const int L = labels_.size();
   const float s = scale(frame, i);
   if (s == 0.0f) {
@@ -117,7 +151,7 @@ size_t PatchCostModel::memoryBytes() const {
   size_t bytes = 0;
   for (const auto& g : G_) bytes += static_cast<size_t>(g.size()) * sizeof(float);
   for (const auto& d : D_) bytes += static_cast<size_t>(d.size()) * sizeof(float);
-  return bytes;
+  return bytes + diag_.size() * sizeof(float);
 }
 
 }  // namespace blendmap::core

@@ -28,11 +28,11 @@ struct CostOptions {
 
 /// What one frame contributes: per feature, b (P), c, the number of present patch markers and its Gram.
 struct FrameProjection {
-  Eigen::MatrixXf b;                     ///< P by F: column i is b_i
-  std::vector<float> c;                  ///< F: |rho_i|^2
-  std::vector<int> present;              ///< F: present markers in the patch
-  std::vector<int> gram;                 ///< F: -1 = the full-patch Gram, else index into `partialGrams`
-  std::vector<Eigen::MatrixXf> partialGrams;  ///< P by P Grams of patches with missing samples
+  Eigen::MatrixXf b;                          ///< P by F: column i is b_i
+  std::vector<float> c;                       ///< F: |rho_i|^2
+  std::vector<int> present;                   ///< F: present markers in the patch
+  std::vector<int> gram;                      ///< F: -1 = the full-patch Gram, else index into `partialGrams`
+  std::vector<Eigen::MatrixXf> partialGrams;  ///< P by P Grams of patches with missing samples (exactly symmetric)
 };
 
 class PatchCostModel {
@@ -56,8 +56,11 @@ class PatchCostModel {
   FrameProjection project(const Eigen::MatrixXd& displacement) const;
   /// Unary costs of all features: out is F by L, row-major (out[i * L + l]).
   void unary(const FrameProjection& frame, float* out) const;
-  /// Unary costs of one feature (L values).
+  /// Unary costs of one feature (L values), by the vectorised kernel (simd/kernels.h); bitwise equal to
+  /// unaryFeatureReference.
   void unaryFeature(const FrameProjection& frame, int i, float* out) const;
+  /// The same costs by the scalar closed form, label by label (the test oracle of the kernel).
+  void unaryFeatureReference(const FrameProjection& frame, int i, float* out) const;
   /// Cost and weights of one feature and label (the weights used for blending). The cost is normalised like unary.
   PairFit<float> fit(const FrameProjection& frame, int feature, int label) const;
   /// The factor that multiplies raw squared errors of feature i in this frame (0 when no marker is present).
@@ -75,7 +78,9 @@ class PatchCostModel {
   double sigma2_ = 1.0;
   std::vector<std::vector<int>> patches_;
   std::vector<Eigen::MatrixXf> D_;  ///< per feature: 3 by P
-  std::vector<Eigen::MatrixXf> G_;  ///< per feature: P by P full-patch Gram
+  std::vector<Eigen::MatrixXf> G_;  ///< per feature: P by P full-patch Gram, exactly symmetric
+  std::vector<float> diag_;         ///< F by P: the diagonals of G_, contiguous for the kernels
+  static constexpr int kMaxStackPoses = 256;
 };
 
 }  // namespace blendmap::core

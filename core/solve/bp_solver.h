@@ -16,6 +16,7 @@
 
 #include "core/cost/label_set.h"
 #include "core/graph/feature_graph.h"
+#include "core/solve/bp_layout.h"
 #include "core/solve/visitor.h"
 
 namespace blendmap::core {
@@ -31,6 +32,9 @@ struct BpOptions {
   bool warmStart = true;
   /// Use the O(L + P) message (off: the textbook O(L^2) message, for reference and benchmarks).
   bool fastMessages = true;
+  /// Use the vectorised kernels (simd/kernels.h) for beliefs, messages, the temporal term and the argmin; off: the
+  /// scalar loops they reproduce bitwise (the test oracle). Damped messages always take the scalar path.
+  bool simd = true;
 };
 
 struct BpFrameStats {
@@ -48,28 +52,39 @@ class BpSolver {
   BpFrameStats solveFrame(const float* unary, const std::vector<int>& previous, double ks, double kt,
                           std::vector<int>& labelsOut, SolveVisitor* visitor = nullptr, int frameIndex = 0);
 
-  /// Beliefs b_i(t) = theta_i(t) + sum_k m_ki(t) of feature i from the last solve (L values).
+  /// Beliefs b_i(t) = theta_i(t) + sum_k m_ki(t) of feature i from the last solve (L values, LabelSet order).
   void beliefs(int feature, float* out) const;
 
   void resetMessages();
+  /// The message state (2|E| messages in the internal layout of bp_layout.h): for warm starts, opaque otherwise.
   const std::vector<float>& messages() const { return messages_; }
   void setMessages(const std::vector<float>& m);
   const BpOptions& options() const { return options_; }
   void setOptions(const BpOptions& o) { options_ = o; }
   /// Number of directed messages (2 |E|).
   int numMessages() const { return static_cast<int>(target_.size()); }
+  const BpLayout& layout() const { return layout_; }
 
  private:
-  void sendMessages(int i, float ks, double& change);
+  /// Per-thread buffers of a sweep.
+  struct Workspace {
+    std::vector<float> belief;        ///< lanes
+    std::vector<float> scratch;       ///< sendMessage's
+    std::vector<float> h, m, old, A;  ///< the scalar reference path (labels in LabelSet order)
+  };
+  void beliefLanes(int i, float* out) const;
+  void sendMessages(int i, float ks, double& change, Workspace& w);
   const LabelSet& labels_;
   const FeatureGraph& graph_;
   BpOptions options_;
-  std::vector<int> offset_;   ///< outgoing edges of i: offset_[i] .. offset_[i+1]
-  std::vector<int> target_;   ///< head of each directed edge
-  std::vector<int> reverse_;  ///< the opposite directed edge
-  std::vector<float> messages_;  ///< 2|E| by L
-  std::vector<float> theta_;     ///< F by L, unary + temporal of the last frame
-  std::vector<float> belief_, h_, m_, scratch_;
+  BpLayout layout_;
+  size_t stride_ = 0;            ///< floats per message / theta / belief: layout_.size()
+  std::vector<int> offset_;      ///< outgoing edges of i: offset_[i] .. offset_[i+1]
+  std::vector<int> target_;      ///< head of each directed edge
+  std::vector<int> reverse_;     ///< the opposite directed edge
+  std::vector<float> messages_;  ///< 2|E| by stride_
+  std::vector<float> theta_;     ///< F by stride_, unary + temporal of the last frame (+inf on padding)
+  Workspace work_;
 };
 
 /// The independent baseline (Pighin & Lewis 2006): each feature's argmin of R_i, ties to the lowest label.
