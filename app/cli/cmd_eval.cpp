@@ -5,6 +5,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/eval/eval_figures.h"
+#include "app/eval/face_render.h"
 #include "app/eval/eval_report.h"
 #include "app/eval/eval_takes.h"
 #include "app/eval/eval_variants.h"
@@ -88,12 +89,14 @@ int runEval(int argc, char** argv) {
   for (const auto& t : takes) {
     std::vector<EvalRun> runs;
     std::vector<PoseSetPanel> panels;
+    int renderFrame = -1;
     const bool figures = !a.has("no-figures");
     const int first = 0, last = rig.numVertices() > 9408 ? 9408 : rig.numVertices() - 1;  // ICT-FaceKit: face area
     for (const auto& v : variants) {
       EvalRun r = runEvalVariant(rig, t, v, [&](const core::Retargeter& rt, const core::TakeSolution& sol) {
         if (!figures) return;
         const int frame = expressiveFrame(rt);
+        renderFrame = frame;
         panels.push_back(
             {v.name, renderPoseSets(rt, sol, frame, first, last,
                                     v.name + " (frame " + std::to_string(t.take.frameNumbers[frame]) + ")")});
@@ -129,6 +132,18 @@ int runEval(int argc, char** argv) {
         }
         if (bestLocal) featured.push_back(bestLocal->variant.name);
         if (bestGlobal) featured.push_back(bestGlobal->variant.name);
+      }
+      if (!t.truth.empty() && renderFrame >= 0) {
+        // The truth beside the solves, in the same camera.
+        FaceView view;
+        view.width = 300, view.height = 350;
+        view.firstVertex = first, view.lastVertex = last;
+        Image face = renderFace(rig, t.truth[renderFrame], {}, {}, view, rig.neutral);
+        Image panel(face.width(), face.height() + 30);
+        panel.paste(face, 0, 30);
+        panel.text(4, 4, "truth (frame " + std::to_string(t.take.frameNumbers[renderFrame]) + ")", {0, 0, 0});
+        panels.push_back({"truth", panel});
+        featured.push_back("truth");
       }
       for (const auto& f : writeTakeFigures(t, runs, featured, panels, outDir))
         if (!quiet) std::cout << "  wrote " << outDir << "/" << f << "\n";

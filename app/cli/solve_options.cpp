@@ -14,7 +14,7 @@ void declareSolveOptions(Args& a) {
       .option("ks", "X", "spatial smoothness weight k_s (normalised cost units)", "0.1")
       .option("kt", "Y", "temporal smoothness weight k_t", "0.1")
       .option("global-kt", "L", "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)", "0")
-      .option("set-size", "K", "sets: poses per pose set (2..4)", "3")
+      .option("set-size", "K", "sets: poses per pose set (2..6)", "3")
       .option("set-candidates", "C", "sets: poses kept per feature by the ranking fit (candidates: their K-subsets)",
               "8")
       .option("refit", "", "re-solve the chosen sets' weights jointly so the blended mesh fits the markers (box)")
@@ -54,7 +54,7 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   job.params.bp.tolerance = a.number("tolerance", 1e-4, 0.0, 1e6);
   job.params.bp.damping = a.number("damping", 0.0, 0.0, 0.999);
   job.params.bp.warmStart = !a.has("cold-start");
-  job.params.sets.setSize = static_cast<int>(a.integer("set-size", 3, 2, 4));
+  job.params.sets.setSize = static_cast<int>(a.integer("set-size", 3, 2, 6));
   job.params.sets.candidatePoses = static_cast<int>(a.integer("set-candidates", 8, 2, 64));
   job.params.refit.enabled = a.has("refit");
   job.params.refit.regularisation = a.number("refit-mu", 0.01, 0.0, 1e6);

@@ -1,5 +1,5 @@
 #pragma once
-// Per-feature pose sets of any size (up to four poses) with their weights.
+// Per-feature pose sets of any size (up to six poses) with their weights.
 //
 // The paper's labels are pairs {a, b} (FeatureWeights); the variants of pose_set_solver.h choose sets of three or
 // four poses, and the blend-aware refit (blend_refit.h) re-solves the weights of any sets. pose_set_blender.h blends

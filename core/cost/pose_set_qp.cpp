@@ -24,7 +24,7 @@ double objective(int k, const double* G, const double* b, double c, const double
 }  // namespace
 
 SetFit fitPoseSet(int k, const double* G, const double* b, double c, WeightDomain domain) {
-  if (k < 1 || k > kMaxSetSize) throw Error("internal: pose sets hold 1 to 4 poses");
+  if (k < 1 || k > kMaxSetSize) throw Error("internal: pose sets hold 1 to 6 poses");
   SetFit best;
   best.cost = std::numeric_limits<double>::infinity();
   double w[kMaxSetSize];

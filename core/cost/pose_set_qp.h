@@ -1,5 +1,5 @@
 #pragma once
-// The exact QP of a pose set of up to four poses: the generalisation of pose_pair_qp.h behind larger pose sets.
+// The exact QP of a pose set of up to six poses: the generalisation of pose_pair_qp.h behind larger pose sets.
 //
 //   minimise  f(w) = c - 2 b^T w + w^T G w  =  |rho - sum_q w_q d_q|^2     over k <= kMaxSetSize weights
 //   over      Box:     0 <= w_q <= 1 each                    (our variant), or
@@ -7,7 +7,8 @@
 //
 // G (k by k) is the set's block of the patch Gram, b its block of the projection, c = |rho|^2. f is convex, so the
 // minimum is the feasible stationary point of one face of the region (variables fixed at 0, at 1, or, for Simplex,
-// on the plane sum = 1); all faces are enumerated (3^k for Box, 2^(k+1) for Simplex; k = 4: 81 or 32 tiny solves)
+// on the plane sum = 1); all faces are enumerated (3^k for Box, 2^(k+1) for Simplex; k = 4: 81 or 32 tiny solves,
+// k = 6: 729 or 128)
 // and the best feasible one is kept. Faces whose reduced system is singular are skipped: a line of minimisers then
 // meets the region's boundary, a lower face that is enumerated too. k = 2 agrees with fitPosePair.
 
@@ -15,11 +16,11 @@
 
 namespace blendmap::core {
 
-constexpr int kMaxSetSize = 4;
+constexpr int kMaxSetSize = 6;
 
 struct SetFit {
-  double cost = 0.0;                     ///< the minimum of f (clamped at 0 against rounding)
-  double w[kMaxSetSize] = {0, 0, 0, 0};  ///< the minimising weights
+  double cost = 0.0;           ///< the minimum of f (clamped at 0 against rounding)
+  double w[kMaxSetSize] = {};  ///< the minimising weights
 };
 
 /// `G` is k by k row-major (G[q * k + r]), `b` has k entries. 1 <= k <= kMaxSetSize.

@@ -17,13 +17,13 @@ Json num(double v) {
 }  // namespace
 
 namespace {
-// Pose sets of three or four poses (SolverKind::PoseSets): the pair columns hold the set's first two poses, then
-// pose_c, wc (and pose_d, wd); w0 = 1 - the sum of all weights.
+// Pose sets of three to six poses (SolverKind::PoseSets): the pair columns hold the set's first two poses, then
+// pose_c, wc, pose_d, wd, ...; w0 = 1 - the sum of all weights.
 std::string poseSetLabelsCsvText(const Retargeter& r, const TakeSolution& solution) {
   const auto& rig = r.rig();
   const int k = solution.frames[0].sets.k;
-  std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb,pose_c,wc";
-  if (k > 3) out += ",pose_d,wd";
+  std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb";
+  for (int q = 2; q < k; ++q) out += std::string(",pose_") + char('a' + q) + ",w" + char('a' + q);
   out += "\n";
   char buf[64];
   for (int f = 0; f < r.numFrames(); ++f) {

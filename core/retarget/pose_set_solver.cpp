@@ -39,7 +39,7 @@ void kSubsets(const std::vector<int>& poses, int k, std::vector<uint64_t>& out) 
 SetFrameCosts PoseSetSolver::frameCosts(const FrameProjection& frame, const std::vector<uint64_t>& previous,
                                         const PoseSetOptions& o) const {
   const int P = costs_.numPoses(), nf = costs_.numFeatures(), k = o.setSize;
-  if (k < 2 || k > kMaxSetSize) throw Error("pose sets hold 2 to 4 poses (--set-size)");
+  if (k < 2 || k > kMaxSetSize) throw Error("pose sets hold 2 to 6 poses (--set-size)");
   if (P > 64) throw Error("pose sets of more than two poses need a rig with at most 64 poses");
   if (P < k) throw Error("the rig has fewer poses than --set-size");
   const int C = std::clamp(o.candidatePoses, k, P);
@@ -90,7 +90,7 @@ SetFrameCosts PoseSetSolver::frameCosts(const FrameProjection& frame, const std:
       int q = 0;
       for (uint64_t x = m; x; x &= x - 1) ps[q++] = __builtin_ctzll(x);
       float cost = 0.0f;
-      double wq[kMaxSetSize] = {0, 0, 0, 0};
+      double wq[kMaxSetSize] = {};
       if (s > 0.0f) {
         for (int a = 0; a < k; ++a) {
           bs[a] = b[ps[a]];

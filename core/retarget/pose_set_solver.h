@@ -1,5 +1,5 @@
 #pragma once
-// Local pose sets of three or four poses (a variant; the paper's sets are pairs): per-feature candidate lists pruned
+// Local pose sets of three to six poses (a variant; the paper's sets are pairs): per-feature candidate lists pruned
 // by a local bounded least-squares fit, costs from the exact set QP, and BP over the lists (solve/set_bp.h).
 //
 // Per frame and feature i (patch N_i, Gram G_i, projection b_i, c_i as in patch_costs.h):
@@ -22,7 +22,7 @@
 namespace blendmap::core {
 
 struct PoseSetOptions {
-  /// k: poses per set, 2..4 (2 with all pairs as candidates would be the paper's label space).
+  /// k: poses per set, 2..6 (2 with all pairs as candidates would be the paper's label space).
   int setSize = 3;
   /// Poses kept per feature by the ranking fit; candidates are their k-subsets (C(8, 3) = 56, C(8, 4) = 70).
   int candidatePoses = 8;

@@ -10,6 +10,7 @@
 #include "core/cost/pose_pair_qp.h"
 #include "core/cost/pose_set_qp.h"
 #include "core/metrics/pose_set_metrics.h"
+#include "core/solve/bounded_qp.h"
 #include "core/solve/set_bp.h"
 
 using namespace blendmap::core;
@@ -104,6 +105,25 @@ TEST(PoseSetQp, NoGridPointBeatsTheSolution) {
       };
       rec(0);
     }
+  }
+}
+
+TEST(PoseSetQp, LargerBoxSetsAgreeWithTheActiveSetSolver) {
+  Lcg rng(5);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int k = 4 + trial % 3;  // 4, 5, 6
+    std::vector<double> G, b;
+    double c;
+    randomProblem(rng, k, 9, G, b, c);
+    const SetFit s = fitPoseSet(k, G.data(), b.data(), c, WeightDomain::Box);
+    Eigen::MatrixXd H(k, k);
+    Eigen::VectorXd g(k), w;
+    for (int q = 0; q < k; ++q) {
+      g[q] = 2 * b[q];
+      for (int r = 0; r < k; ++r) H(q, r) = 2 * G[q * k + r];
+    }
+    solveBoundedQp(H, g, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k), w);
+    EXPECT_NEAR(s.cost, std::max(0.0, evalF(k, G, b, c, w.data())), 1e-6 * (1 + c)) << trial;
   }
 }
 
