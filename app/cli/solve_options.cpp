@@ -20,6 +20,7 @@ void declareSolveOptions(Args& a) {
       .option("refit", "", "re-solve the chosen sets' weights jointly so the blended mesh fits the markers (box)")
       .option("refit-mu", "M", "refit: pull towards the per-patch weights (normalised units)", "0.01")
       .option("refit-smooth", "S", "refit: neighbours sharing a pose agree on its weight (normalised units)", "0")
+      .option("refit-kt", "W", "refit: pull towards the previous frame's weights of kept poses (normalised units)", "0")
       .option("max-sweeps", "N", "cap on BP forward+backward sweeps per frame", "6")
       .option("tolerance", "T", "BP stops when no message changes by more than T", "1e-4")
       .option("damping", "D", "BP message damping in [0, 1)", "0")
@@ -59,6 +60,7 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   job.params.refit.enabled = a.has("refit");
   job.params.refit.regularisation = a.number("refit-mu", 0.01, 0.0, 1e6);
   job.params.refit.smoothness = a.number("refit-smooth", 0.0, 0.0, 1e6);
+  job.params.refit.temporal = a.number("refit-kt", 0.0, 0.0, 1e6);
   if (a.has("weights")) {
     const std::string sw = a.str("weights");
     job.params.sets.domain = sw == "simplex" ? core::WeightDomain::Simplex : core::WeightDomain::Box;

@@ -10,7 +10,8 @@ BlendRefit::BlendRefit(const Rig& rig, const PoseSetBlender& blender, const Feat
                        const std::vector<int>& featureVertices, double sigma2)
     : rig_(rig), blender_(blender), graph_(graph), sigma2_(sigma2), vertices_(featureVertices) {}
 
-int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& o) const {
+int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& o,
+                      const PoseSetWeights* previous) const {
   const int nf = static_cast<int>(vertices_.size()), k = sets.k;
   const int n = nf * k;
   int present = 0;
@@ -55,6 +56,17 @@ int BlendRefit::refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets,
         }
   }
   g += 2.0 * mu * x0;
+  if (o.temporal > 0.0 && previous && previous->numFeatures() == nf) {
+    const double lw = 2.0 * o.temporal / nf;
+    const int kp = previous->k;
+    for (int i = 0; i < nf; ++i)
+      for (int q = 0; q < k; ++q)
+        for (int r = 0; r < kp; ++r) {
+          if (sets.poses[static_cast<size_t>(i) * k + q] != previous->poses[static_cast<size_t>(i) * kp + r]) continue;
+          H(i * k + q, i * k + q) += lw;
+          g[i * k + q] += lw * previous->weights[static_cast<size_t>(i) * kp + r];
+        }
+  }
   Eigen::VectorXd x = x0;
   const Eigen::VectorXd lo = Eigen::VectorXd::Zero(n), hi = Eigen::VectorXd::Ones(n);
   const int sweeps = solveBoundedQpGaussSeidel(H, g, lo, hi, x, o.maxSweeps, o.tolerance);

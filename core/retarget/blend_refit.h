@@ -12,7 +12,9 @@
 // over the F * k weights, with x0 the per-patch weights (the regulariser keeps weights that no marker sees where the
 // patch fit put them) and the optional last term asking neighbours that share a pose to agree on its weight (the
 // truth of a blendshape performance has one weight per pose; spatial variation of a pose's weight between markers
-// is error the markers cannot see). Projected Gauss-Seidel from x0 (solve/bounded_qp.h). Only feature markers take
+// is error the markers cannot see). An optional causal temporal term (lambda_w / F) sum (x_{i,p} - x'_{i,p})^2 over
+// the poses a feature kept from the previous frame (x' its refitted weights there) smooths weights over time as
+// --global-kt does for the global solve. Projected Gauss-Seidel from x0 (solve/bounded_qp.h). Only feature markers take
 // part: held-out markers stay unseen. Pose sets (labels) do not change, so flips and poses per frame do not either.
 
 #include <Eigen/Core>
@@ -30,6 +32,8 @@ struct BlendRefitOptions {
   double regularisation = 0.01;
   /// lambda_s: agreement of neighbours' weights of shared poses (0 = off).
   double smoothness = 0.0;
+  /// lambda_w: pull towards the previous frame's weights of the poses a feature kept (0 = off).
+  double temporal = 0.0;
   /// Gauss-Seidel sweeps at most, and the weight change at which it stops.
   int maxSweeps = 200;
   double tolerance = 1e-5;
@@ -43,7 +47,9 @@ class BlendRefit {
              const std::vector<int>& featureVertices, double sigma2);
 
   /// Refits `sets` in place for one frame; `displacement` is F by 3 (NaN rows missing). Returns the sweeps run.
-  int refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& options) const;
+  /// `previous` (may be null) is the previous frame's refitted sets, for the temporal term.
+  int refit(const Eigen::MatrixXd& displacement, PoseSetWeights& sets, const BlendRefitOptions& options,
+            const PoseSetWeights* previous = nullptr) const;
 
  private:
   const Rig& rig_;

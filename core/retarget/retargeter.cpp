@@ -207,7 +207,10 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
   if (params.refit.enabled) {
     // The pairs stay; only their weights are re-solved so that the blend fits the markers.
     PoseSetWeights sets = poseSetsFromPairs(labels(), out.weights);
-    refit_->refit(featureDisplacements(frame), sets, params.refit);
+    const PoseSetWeights prevSets = previous && previous->solved && !previous->weights.labels.empty()
+                                        ? poseSetsFromPairs(labels(), previous->weights)
+                                        : PoseSetWeights{};
+    refit_->refit(featureDisplacements(frame), sets, params.refit, prevSets.empty() ? nullptr : &prevSets);
     for (int i = 0; i < numFeatures(); ++i) {
       out.weights.wa[i] = sets.weights[2 * i];
       out.weights.wb[i] = sets.weights[2 * i + 1];
@@ -293,7 +296,9 @@ FrameSolution Retargeter::solvePoseSetFrame(int frame, const FrameSolution* prev
     // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
     for (int q = 0; q < k; ++q) out.sets.weights[static_cast<size_t>(i) * k + q] = previous->sets.weights[static_cast<size_t>(i) * k + q];
   }
-  if (params.refit.enabled) refit_->refit(featureDisplacements(frame), out.sets, params.refit);
+  if (params.refit.enabled)
+    refit_->refit(featureDisplacements(frame), out.sets, params.refit,
+                  previous && previous->solved && !previous->sets.empty() ? &previous->sets : nullptr);
   out.weights = dominantPairs(labels(), out.sets);
   out.energy.unary = energy;  // the whole set energy (unary + temporal + spatial) is reported as one number
   out.solved = true;

@@ -94,6 +94,32 @@ TEST(BlendRefit, LowersMarkerErrorKeepsSetsAndBounds) {
   }
 }
 
+TEST(BlendRefit, TemporalTermHoldsTheWeightsOfKeptPoses) {
+  const Rig rig = sheetRig();
+  std::vector<int> vertices;
+  const Take take = sheetTake(rig, vertices);
+  RetargetSetup setup;
+  setup.alignment.stabilize = false;
+  Retargeter r(rig, take, vertices, setup);
+  SolveParams p;
+  p.solver = SolverKind::PoseSets;
+  p.sets.setSize = 3;
+  p.sets.candidatePoses = 5;
+  p.kt = 10.0;  // sets rarely change
+  p.refit.enabled = true;
+  p.refit.temporal = 1e7;
+  const TakeSolution s = r.solve(p);
+  int kept = 0;
+  for (int f = 2; f < r.numFrames(); ++f)
+    for (int i = 0; i < r.numFeatures(); ++i) {
+      if (s.frames[f].sets.mask(i) != s.frames[f - 1].sets.mask(i)) continue;
+      for (int q = 0; q < 3; ++q)
+        EXPECT_NEAR(s.frames[f].sets.weights[3 * i + q], s.frames[f - 1].sets.weights[3 * i + q], 1e-3);
+      ++kept;
+    }
+  EXPECT_GT(kept, 0);
+}
+
 TEST(PoseSetBlender, ConsensusMovesPartsWithoutFeatures) {
   const Rig rig = sheetRig();
   std::vector<int> vertices;
