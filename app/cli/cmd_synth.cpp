@@ -15,8 +15,8 @@ namespace blendmap::app {
 
 int runSynth(int argc, char** argv) {
   Args a("synth",
-         "blendmap synth --rig <rig> --curves <livelink.csv> --out <dir> [--markers N] [--noise S] [--head-motion]\n"
-         "                      [--occlusion P] [--unit-scale U] [--seed K]",
+         "blendmap synth --rig <rig> --curves <livelink.csv> --out <dir> [--markers N | --dense] [--noise S]\n"
+         "                      [--head-motion] [--occlusion P] [--unit-scale U] [--seed K]",
          "Drives a rig with a Live Link Face CSV and observes it through virtual markers: writes markers.csv, map.csv,\n"
          "truth.pc2 and truth_curves.csv, a take with ground truth for `blendmap retarget --truth`.");
   a.option("rig", "PATH", "rig folder or rig.json")
@@ -24,6 +24,7 @@ int runSynth(int argc, char** argv) {
       .option("out", "DIR", "output folder")
       .option("markers", "N", "number of markers, farthest-point sampled over moving vertices", "100")
       .option("candidates", "RANGES", "vertices markers may use, e.g. 0-9408", "moving vertices of the main surface")
+      .option("dense", "", "every candidate vertex is a marker, named v<index> (a take for `retarget --dense`)")
       .option("noise", "S", "Gaussian noise per coordinate, rig units", "0")
       .option("head-motion", "", "add smooth rigid head motion")
       .option("occlusion", "P", "probability that a sample is missing", "0")
@@ -52,6 +53,10 @@ int runSynth(int argc, char** argv) {
 
   core::Rig rig = core::loadRig(rigPath);
   if (a.has("candidates")) o.candidates = core::parseVertexRanges(a.str("candidates"), rig.numVertices());
+  if (a.has("dense")) {
+    o.markerVertices = o.candidates.empty() ? core::defaultMarkerCandidates(rig) : o.candidates;
+    o.nameByVertex = true;
+  }
   core::LiveLinkTake ll = core::readLiveLinkCsv(curvesPath, o.fps);
   core::CurveBinding binding = core::bindLiveLink(ll, rig);
   if (binding.unmatched.size() == ll.channels.size())

@@ -1,6 +1,8 @@
 #include "core/cost/patch_costs.h"
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "core/simd/kernels.h"
 #include "core/util/error.h"
@@ -131,9 +133,17 @@ void PatchCostModel::unaryFeatureReference(const FrameProjection& frame, int i, 
   }
 }
 
-void PatchCostModel::unary(const FrameProjection& frame, float* out) const {
+void PatchCostModel::unary(const FrameProjection& frame, float* out, int threads) const {
   const size_t L = static_cast<size_t>(labels_.size());
-  for (int i = 0; i < numFeatures(); ++i) unaryFeature(frame, i, out + i * L);
+  const int nf = numFeatures();
+  threads = std::clamp(threads, 1, std::max(1, nf / 64));
+  auto block = [&](int t) {
+    for (int i = nf * t / threads; i < nf * (t + 1) / threads; ++i) unaryFeature(frame, i, out + i * L);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(block, t);
+  block(0);
+  for (auto& t : pool) t.join();
 }
 
 PairFit<float> PatchCostModel::fit(const FrameProjection& frame, int feature, int label) const {

@@ -54,8 +54,9 @@ class PatchCostModel {
 
   /// Projects one frame's target displacements (F by 3, NaN rows missing) onto the pose displacements.
   FrameProjection project(const Eigen::MatrixXd& displacement) const;
-  /// Unary costs of all features: out is F by L, row-major (out[i * L + l]).
-  void unary(const FrameProjection& frame, float* out) const;
+  /// Unary costs of all features: out is F by L, row-major (out[i * L + l]). `threads` > 1 splits the features into
+  /// that many blocks computed in parallel (the same numbers).
+  void unary(const FrameProjection& frame, float* out, int threads = 1) const;
   /// Unary costs of one feature (L values), by the vectorised kernel (simd/kernels.h); bitwise equal to
   /// unaryFeatureReference.
   void unaryFeature(const FrameProjection& frame, int i, float* out) const;

@@ -12,6 +12,9 @@
 // repeat until the largest message change falls below `tolerance` or `maxSweeps` is reached. Messages persist in
 // the solver, so the next frame (or a re-solve of the same frame after k_s changes) starts warm.
 
+#include <atomic>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/cost/label_set.h"
@@ -35,12 +38,23 @@ struct BpOptions {
   /// Use the vectorised kernels (simd/kernels.h) for beliefs, messages, the temporal term and the argmin; off: the
   /// scalar loops they reproduce bitwise (the test oracle). Damped messages always take the scalar path.
   bool simd = true;
+  /// Threads for the sweeps (1: the calling thread only). The schedule does not depend on it: a forward sweep updates
+  /// a feature after its lower-numbered neighbours, so features are grouped in dependency levels of the index order
+  /// (no two of a level are neighbours) and each level is shared among the threads; results are bitwise those of one
+  /// thread. Pays on large graphs (dense mode); on ~100 features the per-level synchronisation costs more than it
+  /// saves.
+  int threads = 1;
+  /// Skip a message none of whose inputs (theta, k_s, the messages into its sender) changed since it was last sent:
+  /// it would come out bitwise the same, with a change of 0, so labels, energies and sweep counts are unaffected.
+  /// Kernel path only (simd, fast messages, no damping). Off: every message is recomputed every sweep.
+  bool skipUnchanged = true;
 };
 
 struct BpFrameStats {
   int sweeps = 0;          ///< sweeps run
   double change = 0.0;     ///< largest message change in the last sweep
   bool converged = false;  ///< change fell below the tolerance
+  long messages = 0;       ///< messages computed (those skipped as unchanged not counted)
 };
 
 class BpSolver {
@@ -64,6 +78,12 @@ class BpSolver {
   /// Number of directed messages (2 |E|).
   int numMessages() const { return static_cast<int>(target_.size()); }
   const BpLayout& layout() const { return layout_; }
+  /// Bytes held: messages, theta and the per-thread buffers.
+  size_t memoryBytes() const;
+
+  BpSolver(const BpSolver&) = delete;
+  BpSolver& operator=(const BpSolver&) = delete;
+  ~BpSolver();
 
  private:
   /// Per-thread buffers of a sweep.
@@ -71,9 +91,14 @@ class BpSolver {
     std::vector<float> belief;        ///< lanes
     std::vector<float> scratch;       ///< sendMessage's
     std::vector<float> h, m, old, A;  ///< the scalar reference path (labels in LabelSet order)
+    long sent = 0;                    ///< messages computed in the current frame
   };
+  struct Pool;
   void beliefLanes(int i, float* out) const;
+  void markAllDirty();
   void sendMessages(int i, float ks, double& change, Workspace& w);
+  /// One half-sweep (forward: index order) on options_.threads threads; returns the largest change.
+  double halfSweep(bool forward, float ks);
   const LabelSet& labels_;
   const FeatureGraph& graph_;
   BpOptions options_;
@@ -85,6 +110,16 @@ class BpSolver {
   std::vector<float> messages_;  ///< 2|E| by stride_
   std::vector<float> theta_;     ///< F by stride_, unary + temporal of the last frame (+inf on padding)
   Workspace work_;
+  /// Dependencies of the forward (index order) and backward sweeps, for threads > 1: per feature the neighbours it
+  /// waits for (a count) and the neighbours that wait for it (compressed rows).
+  std::vector<int> forwardPredecessors_, forwardSuccessorStart_, forwardSuccessors_;
+  std::vector<int> backwardPredecessors_, backwardSuccessorStart_, backwardSuccessors_;
+  std::unique_ptr<Pool> pool_;  ///< worker threads, started on the first solve with threads > 1
+  /// Per directed edge: some input of the message (theta, an incoming message, k_s) changed since it was last
+  /// sent. Clean messages are skipped by the kernel path: recomputing them would give bitwise the same values (and a
+  /// change of 0), so results and statistics are those of sending everything. Atomic because features of one level
+  /// may mark the same neighbour's messages.
+  std::unique_ptr<std::atomic<uint8_t>[]> dirty_;
 };
 
 /// The independent baseline (Pighin & Lewis 2006): each feature's argmin of R_i, ties to the lowest label.

@@ -96,7 +96,10 @@ SynthResult synthesize(const Rig& rig, const Eigen::MatrixXd& weights, const Syn
   r.take.fps = o.fps;
   for (int m = 0; m < nm; ++m) {
     char name[32];
-    std::snprintf(name, sizeof name, "%s%03d", o.markerPrefix.c_str(), m + 1);
+    if (o.nameByVertex)
+      std::snprintf(name, sizeof name, "v%d", vertices[m]);
+    else
+      std::snprintf(name, sizeof name, "%s%03d", o.markerPrefix.c_str(), m + 1);
     r.take.markerNames.push_back(name);
     r.map.markers.push_back(name);
     r.map.vertices.push_back(vertices[m]);

@@ -44,6 +44,8 @@ struct SynthOptions {
   double fps = 60.0;
   /// Marker names are this prefix and a number (M001, M002, ...).
   std::string markerPrefix = "M";
+  /// Name each marker v<its vertex> instead (dense takes: markers that need no map, `retarget --dense`).
+  bool nameByVertex = false;
 };
 
 struct SynthResult {
