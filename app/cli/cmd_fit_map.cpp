@@ -61,11 +61,11 @@ int runFitMap(int argc, char** argv) {
         o.candidates.empty() ? rig.numVertices() - 1 : *std::max_element(o.candidates.begin(), o.candidates.end());
     std::vector<MarkerDot> dots;
     for (size_t m = 0; m < r.aligned.size(); ++m) {
-      dots.push_back({rig.neutral.row(r.map.vertices[m]).transpose(), {20, 60, 220}, 4.0, true});
+      dots.push_back({rig.neutral.row(r.map.vertices[m]).transpose(), {20, 60, 220}, 4.0, true, ""});
       dots.push_back({r.aligned[m], {230, 30, 30}, 2.2, false, r.map.markers[m]});
     }
     for (const auto& l : o.landmarks)
-      dots.push_back({rig.neutral.row(l.vertex).transpose(), {20, 170, 40}, 2.0, false});
+      dots.push_back({rig.neutral.row(l.vertex).transpose(), {20, 170, 40}, 2.0, false, ""});
     Image front = renderFace(rig, rig.neutral, {}, dots, view, rig.neutral);
     view.yawDegrees = 60;
     for (auto& d : dots) d.label.clear();

@@ -54,7 +54,7 @@ Image renderPoseSets(const core::Retargeter& r, const core::TakeSolution& sol, i
   Eigen::MatrixXd mesh;
   r.blendFrame(fs, mesh);
   std::vector<MarkerDot> dots;
-  for (int v : r.featureVertices()) dots.push_back({mesh.row(v).transpose(), {20, 20, 20}, 1.6, false});
+  for (int v : r.featureVertices()) dots.push_back({mesh.row(v).transpose(), {20, 20, 20}, 1.6, false, ""});
   FaceView view;
   view.width = 300, view.height = 350;
   view.firstVertex = first, view.lastVertex = last;

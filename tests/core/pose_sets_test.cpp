@@ -89,7 +89,9 @@ TEST(PoseSetQp, NoGridPointBeatsTheSolution) {
         EXPECT_LE(s.w[q], 1.0);
         sum += s.w[q];
       }
-      if (d == WeightDomain::Simplex) EXPECT_LE(sum, 1.0 + 1e-9);
+      if (d == WeightDomain::Simplex) {
+        EXPECT_LE(sum, 1.0 + 1e-9);
+      }
       EXPECT_NEAR(s.cost, std::max(0.0, evalF(k, G, b, c, s.w)), 1e-9 * (1 + c));
       const int n = 10;
       double w[4];
