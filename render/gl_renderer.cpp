@@ -208,7 +208,9 @@ void GlRenderer::drawView(const ViewRect& rect, const OrbitCamera& camera, const
     setMatrix(lineProgram_, "uProjection", proj);
     glUniform1f(glGetUniformLocation(lineProgram_, "uDepthBias"), style.depthBias);
     glBindVertexArray(b.vao);
+    if (l->overlay) glDisable(GL_DEPTH_TEST);
     glDrawArrays(GL_LINES, 0, b.numVertices);
+    glEnable(GL_DEPTH_TEST);
   }
 
   glEnable(GL_PROGRAM_POINT_SIZE);
@@ -222,7 +224,9 @@ void GlRenderer::drawView(const ViewRect& rect, const OrbitCamera& camera, const
     glUniform1f(glGetUniformLocation(pointProgram_, "uPointSize"), p->size);
     glUniform1f(glGetUniformLocation(pointProgram_, "uDepthBias"), style.depthBias * 2.0f);
     glBindVertexArray(b.vao);
+    if (p->overlay) glDisable(GL_DEPTH_TEST);
     glDrawArrays(GL_POINTS, 0, b.numVertices);
+    glEnable(GL_DEPTH_TEST);
   }
 
   glBindVertexArray(0);

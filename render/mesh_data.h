@@ -46,17 +46,19 @@ struct MeshData {
 
 /// Round points drawn at a fixed size in pixels (markers).
 struct PointLayer {
-  Points3f positions;  ///< #points by 3, rig units; rows with NaN are not drawn
-  Points3f colors;     ///< #points by 3
-  float size = 8.0f;   ///< diameter in pixels
+  Points3f positions;    ///< #points by 3, rig units; rows with NaN are not drawn
+  Points3f colors;       ///< #points by 3
+  float size = 8.0f;     ///< diameter in pixels
+  bool overlay = false;  ///< drawn over everything, in layer order (no depth test): editing highlights
   uint32_t dirty = kDirtyAll;
   uint64_t id = nextLayerId();
 };
 
 /// Line segments (error vectors): rows 2k and 2k+1 are the ends of segment k.
 struct LineLayer {
-  Points3f positions;  ///< 2 #segments by 3, rig units
-  Points3f colors;     ///< 2 #segments by 3
+  Points3f positions;    ///< 2 #segments by 3, rig units
+  Points3f colors;       ///< 2 #segments by 3
+  bool overlay = false;  ///< drawn over everything (no depth test)
   uint32_t dirty = kDirtyAll;
   uint64_t id = nextLayerId();
 };

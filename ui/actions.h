@@ -36,6 +36,18 @@ class Actions {
   virtual void cameraPreset(bool side) = 0;
   /// The mouse is over pixel (x, y) of viewport `view` (0 left, 1 right) or over none (view = -1).
   virtual void hover(int view, float x, float y) = 0;
+  // Marker map (ViewState::mapEdit).
+  /// A click (not a drag) in viewport `view` at pixel (x, y) while the map mode is on: selects the marker under it,
+  /// or, when a marker is selected and waiting for a vertex, re-maps it to the face vertex under the click.
+  virtual void mapClick(int view, float x, float y) = 0;
+  /// Selects a marker from the list (-1: none); the next face click re-maps it.
+  virtual void selectMapMarker(int marker) = 0;
+  /// Re-maps take marker `marker` to rig vertex `vertex` and rebuilds the problem off the UI thread.
+  virtual void remapMarker(int marker, int vertex) = 0;
+  /// Reverts the last re-mapping.
+  virtual void undoMapEdit() = 0;
+  /// Writes the map in force to `path` (marker,vertex CSV, atomically) and uses it as the document's map file.
+  virtual void saveMap(const std::string& path) = 0;
   // App.
   virtual void requestQuit() = 0;
   /// Answer to the quit prompt: save first, quit without saving, or go back (cancel).

@@ -30,6 +30,8 @@ std::string browserTitle(BrowsePurpose p) {
       return "Export baseline result into folder";
     case BrowsePurpose::ExportPng:
       return "Export viewport PNG";
+    case BrowsePurpose::SaveMap:
+      return "Save marker map as (marker,vertex CSV)";
     case BrowsePurpose::None:
       break;
   }
@@ -44,7 +46,8 @@ void openBrowser(FileBrowserState& s, BrowsePurpose purpose, const std::string& 
   s.pickFolder = purpose == BrowsePurpose::OpenRig || purpose == BrowsePurpose::ExportBp ||
                  purpose == BrowsePurpose::ExportBaseline;
   s.save = purpose == BrowsePurpose::SaveSession || purpose == BrowsePurpose::ExportPng ||
-           purpose == BrowsePurpose::ExportBp || purpose == BrowsePurpose::ExportBaseline;
+           purpose == BrowsePurpose::SaveMap || purpose == BrowsePurpose::ExportBp ||
+           purpose == BrowsePurpose::ExportBaseline;
   switch (purpose) {
     case BrowsePurpose::OpenRig:
       s.extensions = {".json"};
@@ -53,6 +56,7 @@ void openBrowser(FileBrowserState& s, BrowsePurpose purpose, const std::string& 
       s.extensions = {".csv", ".trc", ".c3d", ".ma"};
       break;
     case BrowsePurpose::OpenMap:
+    case BrowsePurpose::SaveMap:
       s.extensions = {".csv"};
       break;
     case BrowsePurpose::OpenTruth:
@@ -73,6 +77,11 @@ void openBrowser(FileBrowserState& s, BrowsePurpose purpose, const std::string& 
   if (purpose == BrowsePurpose::ExportPng) s.name = "viewport.png";
   std::error_code ec;
   fs::path folder = start.empty() ? fs::current_path(ec) : fs::path(start);
+  if (purpose == BrowsePurpose::SaveMap) {
+    // Start beside the map in force, suggesting a new name so the original stays as it was.
+    const fs::path stem = fs::is_directory(folder, ec) || start.empty() ? fs::path("marker_map") : folder.stem();
+    s.name = stem.string() + "_edited.csv";
+  }
   if (!fs::is_directory(folder, ec)) folder = folder.parent_path();
   if (!fs::is_directory(folder, ec)) folder = fs::current_path(ec);
   s.folder = fs::absolute(folder, ec).lexically_normal().string();

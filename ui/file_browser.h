@@ -18,7 +18,8 @@ enum class BrowsePurpose {
   SaveSession,
   ExportBp,
   ExportBaseline,
-  ExportPng
+  ExportPng,
+  SaveMap
 };
 
 struct FileBrowserState {

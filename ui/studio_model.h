@@ -83,6 +83,35 @@ struct InspectorModel {
   std::vector<Alternative> alternatives;  ///< the chosen set and the best others, cheapest local cost first
 };
 
+/// A marker's name drawn in the viewport (map mode).
+struct ScreenLabel {
+  int view = 0;        ///< viewport index
+  float x = 0, y = 0;  ///< pixels inside the viewport, from its top-left
+  std::string text;
+  bool highlight = false;  ///< the selected marker
+};
+
+/// The Marker map panel and its viewport overlay.
+struct MapEditorModel {
+  std::vector<std::string> markers;  ///< take marker names, take order
+  std::vector<int> vertices;         ///< each marker's rig vertex in force (with edits, including one rebuilding)
+  std::vector<int> fileVertices;     ///< each marker's vertex as the map file (or the default) has it
+  std::vector<float> error;          ///< distance target marker to its vertex on the shown frame's mesh (NaN missing)
+  std::vector<char> heldOut;         ///< 1: not a feature (held out)
+  std::string mapPath;               ///< the map file in force ("" : the embedded default or v<index> names)
+  int edited = 0;                    ///< markers whose vertex differs from the map file
+  bool unsaved = false;              ///< edits not written to a map file yet
+  bool canUndo = false;
+  std::string undoText;  ///< what Undo would revert, e.g. "Brow_L 1234 -> 1240"
+  // The last edit, drawn as old vertex -> new vertex.
+  int lastMarker = -1, lastFrom = -1, lastTo = -1;
+  bool rebuilding = false;  ///< a new Retargeter is being built for the edited map
+  double rebuildProgress = 0.0;
+  std::string rebuildStage;
+  std::vector<ScreenLabel> labels;  ///< names to draw in the viewports
+  std::string hint;                 ///< what the next click does
+};
+
 /// Timeline: status and plots per frame, and the background solve's progress.
 struct TimelineModel {
   int numFrames = 0;
@@ -120,6 +149,7 @@ struct StudioModel {
   TimelineModel timeline;
   CurvesModel curves;
   InspectorModel inspector;
+  MapEditorModel mapEditor;
 
   double lastVisibleSolveMs = -1.0;    ///< the last visible-frame re-solve after a parameter change
   double lastTakeSolveSeconds = -1.0;  ///< the last complete background re-solve of the take

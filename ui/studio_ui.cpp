@@ -274,6 +274,8 @@ void menuBar(StudioUi& ui) {
     }
     if (ImGui::MenuItem("Save session as...", nullptr, false, m.hasDocument))
       openBrowser(b, BrowsePurpose::SaveSession, start);
+    if (ImGui::MenuItem("Save marker map...", nullptr, false, m.hasDocument && !m.mapEditor.rebuilding))
+      openBrowser(b, BrowsePurpose::SaveMap, m.mapEditor.mapPath);
     if (ImGui::BeginMenu("Export", m.hasDocument)) {
       if (ImGui::MenuItem("BP result (labels, curves, mesh cache, report)..."))
         openBrowser(b, BrowsePurpose::ExportBp, start);
@@ -315,11 +317,20 @@ void menuBar(StudioUi& ui) {
     changed |= ImGui::MenuItem("Reconstructed markers", nullptr, &v.layers.reconstructed);
     changed |= ImGui::MenuItem("Error vectors", nullptr, &v.layers.errors);
     changed |= ImGui::MenuItem("Metrics overlay", nullptr, &v.showMetrics);
+    if (ImGui::MenuItem("Marker map mode", "M", &v.mapEdit.active)) {
+      if (!v.mapEdit.active) v.mapEdit.pickingVertex = false;
+      changed = true;
+    }
     ImGui::Separator();
     if (ImGui::MenuItem("Front", "1")) ui.actions->cameraPreset(false);
     if (ImGui::MenuItem("Side", "3")) ui.actions->cameraPreset(true);
     if (ImGui::MenuItem("Frame the face", "F")) ui.actions->frameFace();
     if (changed) ui.actions->viewChanged();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    const std::string undo = "Undo marker map edit" + (m.mapEditor.canUndo ? " (" + m.mapEditor.undoText + ")" : "");
+    if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, m.mapEditor.canUndo)) ui.actions->undoMapEdit();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -332,6 +343,91 @@ void menuBar(StudioUi& ui) {
   ImGui::SameLine(std::max(0.0f, ImGui::GetWindowWidth() - ImGui::CalcTextSize(right.c_str()).x - 16));
   ImGui::TextDisabled("%s", right.c_str());
   ImGui::EndMainMenuBar();
+}
+
+/// The Marker map panel: the mode, the selected marker, the list, undo and save.
+void mapPanel(StudioUi& ui) {
+  const StudioModel& m = *ui.model;
+  const MapEditorModel& mm = m.mapEditor;
+  MapEditState& me = ui.view->mapEdit;
+  FileBrowserState& b = *ui.browser;
+  ImGui::SetNextItemOpen(me.active, ImGuiCond_Always);
+  const std::string header = std::string("Marker map") +
+                             (mm.edited ? " (" + std::to_string(mm.edited) + " moved)" : "") +
+                             (mm.unsaved ? " *" : "") + "###mapheader";
+  const bool open = ImGui::CollapsingHeader(header.c_str());
+  if (open != me.active) {
+    me.active = open;
+    if (!open) me.pickingVertex = false;
+    ui.actions->viewChanged();
+  }
+  if (!open || !m.hasDocument) return;
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.85f, 0.4f, 1));
+  ImGui::TextWrapped("%s", mm.hint.c_str());
+  ImGui::PopStyleColor();
+  if (mm.rebuilding) {
+    ImGui::ProgressBar(static_cast<float>(mm.rebuildProgress), ImVec2(-1, 0),
+                       ("rebuilding: " + mm.rebuildStage).c_str());
+  }
+  const int nm = static_cast<int>(mm.markers.size());
+  if (me.marker >= 0 && me.marker < nm) {
+    const int k = me.marker;
+    ImGui::Text("%s: vertex %d", mm.markers[k].c_str(), mm.vertices[k]);
+    if (mm.vertices[k] != mm.fileVertices[k]) {
+      ImGui::SameLine();
+      ImGui::TextDisabled("(file: %d)", mm.fileVertices[k]);
+    }
+    if (k < static_cast<int>(mm.error.size()) && std::isfinite(mm.error[k]))
+      ImGui::Text("target to vertex on this frame: %.3f", mm.error[k]);
+    if (k < static_cast<int>(mm.heldOut.size()) && mm.heldOut[k]) ImGui::TextDisabled("held out (not a feature)");
+    if (ImGui::Button(me.pickingVertex ? "Picking... (Esc)" : "Re-pick vertex")) me.pickingVertex = !me.pickingVertex;
+    ImGui::SameLine();
+    if (ImGui::Button("Deselect")) ui.actions->selectMapMarker(-1);
+  }
+  ImGui::BeginDisabled(!mm.canUndo);
+  if (ImGui::Button("Undo")) ui.actions->undoMapEdit();
+  ImGui::EndDisabled();
+  if (mm.canUndo && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Ctrl+Z: undo %s", mm.undoText.c_str());
+  ImGui::SameLine();
+  ImGui::BeginDisabled(mm.rebuilding);
+  if (ImGui::Button("Save map...")) openBrowser(b, BrowsePurpose::SaveMap, mm.mapPath);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Checkbox("names", &me.showNames)) ui.actions->viewChanged();
+  ImGui::TextDisabled("%s%s",
+                      mm.mapPath.empty() ? "map: the take's own"
+                                         : ("map: " + std::filesystem::path(mm.mapPath).filename().string()).c_str(),
+                      mm.unsaved ? ", unsaved edits" : "");
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputTextWithHint("##mapfilter", "filter markers", &me.filter);
+  const float listH = std::min(220.0f, ImGui::GetTextLineHeightWithSpacing() * (nm + 1.5f));
+  if (ImGui::BeginTable("maplist", 3, ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV,
+                        ImVec2(0, listH))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("marker", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("vertex", ImGuiTableColumnFlags_WidthFixed, 62.0f);
+    ImGui::TableSetupColumn("error", ImGuiTableColumnFlags_WidthFixed, 52.0f);
+    ImGui::TableHeadersRow();
+    for (int k = 0; k < nm; ++k) {
+      if (!me.filter.empty() && mm.markers[k].find(me.filter) == std::string::npos) continue;
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      const bool moved = mm.vertices[k] != mm.fileVertices[k];
+      const std::string label = mm.markers[k] + (moved ? " *" : "") + "##m" + std::to_string(k);
+      if (ImGui::Selectable(label.c_str(), me.marker == k, ImGuiSelectableFlags_SpanAllColumns))
+        ui.actions->selectMapMarker(k);
+      ImGui::TableSetColumnIndex(1);
+      ImGui::Text("%d", mm.vertices[k]);
+      ImGui::TableSetColumnIndex(2);
+      if (k < static_cast<int>(mm.error.size()) && std::isfinite(mm.error[k]))
+        ImGui::Text("%.3f", mm.error[k]);
+      else
+        ImGui::TextDisabled("-");
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("* moved; error: target to its vertex, rig units");
 }
 
 void parametersPanel(StudioUi& ui) {
@@ -422,6 +518,7 @@ void parametersPanel(StudioUi& ui) {
     if (ImGui::Button("Frame face")) ui.actions->frameFace();
     if (changed) ui.actions->viewChanged();
   }
+  mapPanel(ui);
   if (ImGui::CollapsingHeader("Inspector", ImGuiTreeNodeFlags_DefaultOpen)) {
     const InspectorModel& in = m.inspector;
     if (!in.valid) {
@@ -563,9 +660,17 @@ void modals(StudioUi& ui) {
   }
   if (m.quitPrompt && !ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::TextUnformatted("The session has unsaved changes. Save them before quitting?");
+    if (m.mapEditor.unsaved)
+      ImGui::Text("The marker map has unsaved corrections (%d marker%s moved).", m.mapEditor.edited,
+                  m.mapEditor.edited == 1 ? "" : "s");
+    if (m.unsaved) ImGui::TextUnformatted("The session has unsaved changes.");
+    ImGui::TextUnformatted("Save before quitting?");
     if (ImGui::Button("Save and quit")) {
-      if (m.sessionPath.empty()) {
+      if (m.mapEditor.unsaved) {
+        openBrowser(*ui.browser, BrowsePurpose::SaveMap, m.mapEditor.mapPath);
+        ui.browser->quitAfterSave = true;
+        ui.actions->answerQuit(false, false);
+      } else if (m.sessionPath.empty()) {
         openBrowser(*ui.browser, BrowsePurpose::SaveSession, "");
         ui.browser->quitAfterSave = true;
         ui.actions->answerQuit(false, false);
@@ -601,6 +706,7 @@ void handleKeys(StudioUi& ui) {
   auto pressed = [](int key, bool repeat = false) { return ImGui::IsKeyPressed(key, repeat); };
   auto named = [](ImGuiKey k) { return ImGui::GetKeyIndex(k); };
   if (io.KeyCtrl) {
+    if (pressed('Z')) a.undoMapEdit();
     if (pressed('S')) {
       if (ui.model->sessionPath.empty())
         openBrowser(*ui.browser, BrowsePurpose::SaveSession, "");
@@ -627,6 +733,18 @@ void handleKeys(StudioUi& ui) {
   if (pressed('P')) ui.view->coloring.kind = ColoringKind::PoseSet, a.viewChanged();
   if (pressed('E')) ui.view->coloring.kind = ColoringKind::Error, a.viewChanged();
   if (pressed('H')) ui.view->showHelp = !ui.view->showHelp;
+  MapEditState& me = ui.view->mapEdit;
+  if (pressed('M')) {
+    me.active = !me.active;
+    if (!me.active) me.pickingVertex = false;
+    a.viewChanged();
+  }
+  if (pressed(named(ImGuiKey_Escape)) && me.active) {
+    if (me.pickingVertex)
+      me.pickingVertex = false;
+    else
+      a.selectMapMarker(-1);
+  }
   if (pressed('1')) a.cameraPreset(false);
   if (pressed('3')) a.cameraPreset(true);
   render::OrbitCamera& cam = *ui.camera;
@@ -689,13 +807,32 @@ void handleViewportMouse(StudioUi& ui, const std::vector<render::ViewRect>& rect
     }
     if (!ImGui::IsMouseDown(dragButton)) {
       const float moved = std::fabs(io.MousePos.x - pressPos.x) + std::fabs(io.MousePos.y - pressPos.y);
-      if (moved < 3.0f && dragButton == 0 && ui.model->inspector.valid && ui.model->inspector.feature >= 0) {
+      if (moved < 3.0f && dragButton == 0 && ui.view->mapEdit.active && over >= 0) {
+        ui.actions->mapClick(over, io.MousePos.x - rects[over].x, io.MousePos.y - rects[over].y);
+      } else if (moved < 3.0f && dragButton == 0 && ui.model->inspector.valid && ui.model->inspector.feature >= 0) {
         ui.view->selectedFeature = ui.model->inspector.feature;
         ui.view->selectedPose = -1;
       }
       dragging = false;
       ui.actions->viewChanged();
     }
+  }
+}
+
+/// Marker names over the viewports (map mode), on the background draw list so panels stay on top.
+void mapLabels(const StudioModel& m, const std::vector<render::ViewRect>& rects) {
+  if (m.mapEditor.labels.empty()) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  for (const ScreenLabel& l : m.mapEditor.labels) {
+    if (l.view < 0 || l.view >= static_cast<int>(rects.size())) continue;
+    const render::ViewRect& r = rects[l.view];
+    const ImVec2 p(r.x + l.x + 7.0f, r.y + l.y - 7.0f);
+    const ImVec2 size = ImGui::CalcTextSize(l.text.c_str());
+    dl->PushClipRect(ImVec2(r.x, r.y), ImVec2(r.x + r.width, r.y + r.height), true);
+    dl->AddRectFilled(ImVec2(p.x - 2, p.y - 1), ImVec2(p.x + size.x + 2, p.y + size.y + 1),
+                      l.highlight ? IM_COL32(90, 70, 0, 220) : IM_COL32(0, 0, 0, 150), 2.0f);
+    dl->AddText(p, l.highlight ? IM_COL32(255, 220, 40, 255) : IM_COL32(235, 235, 235, 255), l.text.c_str());
+    dl->PopClipRect();
   }
 }
 
@@ -734,6 +871,22 @@ void dispatchBrowser(StudioUi& ui) {
     case BrowsePurpose::ExportPng:
       a.exportPng(chosen);
       break;
+    case BrowsePurpose::SaveMap:
+      a.saveMap(chosen);
+      if (ui.browser->quitAfterSave && !ui.model->mapEditor.unsaved) {
+        // Quitting: the map is saved; now the session, if it has changes.
+        if (!ui.model->unsaved) {
+          a.answerQuit(false, true);
+        } else if (ui.model->sessionPath.empty()) {
+          openBrowser(*ui.browser, BrowsePurpose::SaveSession, "");
+          ui.browser->quitAfterSave = true;
+          return;
+        } else {
+          a.answerQuit(true, true);
+        }
+      }
+      ui.browser->quitAfterSave = false;
+      break;
     case BrowsePurpose::None:
       break;
   }
@@ -748,6 +901,8 @@ const char* keyboardHelp() {
          "B            baseline / BP            C  compare side by side\n"
          "F            frame the face           1, 3  front / side view\n"
          "P, E         pose-set / error colouring   W  wireframe\n"
+         "M            marker map mode: click a marker, then the face where it belongs; Esc cancels\n"
+         "Ctrl+Z       undo the last marker map correction\n"
          "J L I K      orbit    Shift+J L I K  pan    = -  zoom\n"
          "Ctrl+S       save the session      Ctrl+O  open a session     Ctrl+Q  quit\n"
          "H            this help\n\n"
@@ -844,6 +999,7 @@ std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, 
     }
     ImGui::End();
   }
+  mapLabels(m, rects);
   dispatchBrowser(ui);
   modals(ui);
   if (ui.interactive) {

@@ -34,6 +34,16 @@ struct LayerToggles {
   bool errors = true;         ///< vectors from reconstructed to target markers, coloured by error
 };
 
+/// The "Marker map" mode: correcting which rig vertex a marker sits on (issue #4). Pick a marker (click it in the
+/// viewport or choose it from the panel's list), then click the face where it belongs.
+struct MapEditState {
+  bool active = false;         ///< the mode is on: viewport clicks pick markers and vertices instead of features
+  int marker = -1;             ///< selected take marker (-1: none)
+  bool pickingVertex = false;  ///< the next click on the face re-maps the selected marker
+  bool showNames = true;       ///< draw every marker's name beside it
+  std::string filter;          ///< the panel list shows markers whose name contains this
+};
+
 struct ViewState {
   ViewMode mode = ViewMode::Bp;
   Coloring coloring;
@@ -45,6 +55,7 @@ struct ViewState {
   int selectedPose = -1;     ///< pose whose mean weight curve the Curves panel shows (-1: none)
   bool showHelp = false;
   bool showMetrics = true;
+  MapEditState mapEdit;  ///< not saved in sessions (the edits themselves are)
 };
 
 /// The timeline's transport.

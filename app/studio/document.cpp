@@ -1,5 +1,6 @@
 #include "app/studio/document.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -7,6 +8,7 @@
 #include "core/io/pc2.h"
 #include "core/retarget/evaluation.h"
 #include "core/rig/rig_io.h"
+#include "core/take/marker_map_edit.h"
 #include "core/take/take_io.h"
 #include "core/util/error.h"
 #include "render/mesh_data.h"
@@ -26,6 +28,90 @@ void checkExists(const std::string& path, const std::string& what) {
 }
 }  // namespace
 
+core::RetargetSetup DocumentSource::applyTo(core::RetargetSetup setup) const {
+  if (takeDisplacement) setup.alignment.reference = core::DisplacementReference::NeutralFrame;
+  if (!stableMarkers.empty()) setup.alignment.stableMarkers = stableMarkers;
+  if (neutralFrame >= 0) setup.alignment.neutralFrame = neutralFrame;
+  return setup;
+}
+
+std::vector<int> editedMarkerVertices(const core::Take& take, const std::vector<int>& fileVertices,
+                                      const std::vector<std::pair<std::string, int>>& edits) {
+  std::vector<int> out = fileVertices;
+  for (const auto& [marker, vertex] : edits)
+    for (int m = 0; m < take.numMarkers() && m < static_cast<int>(out.size()); ++m)
+      if (take.markerNames[m] == marker) out[m] = vertex;
+  return out;
+}
+
+void setMapOverride(std::vector<std::pair<std::string, int>>& edits, const std::string& marker, int vertex,
+                    int fileVertex) {
+  auto it = std::find_if(edits.begin(), edits.end(), [&](const auto& e) { return e.first == marker; });
+  if (vertex == fileVertex) {
+    if (it != edits.end()) edits.erase(it);
+  } else if (it != edits.end()) {
+    it->second = vertex;
+  } else {
+    edits.emplace_back(marker, vertex);
+  }
+}
+
+core::MarkerMap mapToSave(const Document& doc, const std::vector<int>& vertices) {
+  core::MarkerMap out;
+  const int nv = doc.rig.numVertices();
+  for (int m = 0; m < doc.take.numMarkers() && m < static_cast<int>(vertices.size()); ++m)
+    core::setMarkerVertex(out, doc.take.markerNames[m], vertices[m], nv);
+  for (size_t k = 0; k < doc.fileMap.markers.size(); ++k)
+    if (out.find(doc.fileMap.markers[k]) < 0)
+      core::setMarkerVertex(out, doc.fileMap.markers[k], doc.fileMap.vertices[k], nv);
+  return out;
+}
+
+namespace {
+/// Applies the source's map edits, builds the Retargeter and the viewport data (the part of a load that depends
+/// on the marker map).
+void prepareDocument(Document& d, const core::RetargetSetup& setup,
+                     const std::function<void(double, const std::string&)>& report) {
+  const int nv = d.rig.numVertices();
+  d.fileMap = d.map;
+  for (const auto& [marker, vertex] : d.source.mapEdits) core::setMarkerVertex(d.map, marker, vertex, nv);
+  d.markerVertices = editedMarkerVertices(d.take, d.fileMarkerVertices, d.source.mapEdits);
+  report(0.7, "building the feature graph and blending weights");
+  d.retargeter = std::make_unique<core::Retargeter>(d.rig, d.take, d.markerVertices, d.source.applyTo(setup));
+  report(0.95, "preparing the viewport");
+  d.owner.resize(nv);
+  for (int v = 0; v < nv; ++v) d.owner[v] = d.retargeter->blender().dominantFeature(v);
+}
+
+/// What depends on the rig only: the face, triangles, edges, areas and bounds.
+void prepareGeometry(Document& d) {
+  const int nv = d.rig.numVertices();
+  d.faceVertices = d.rig.movingVertices();
+  d.isFace.assign(nv, 0);
+  for (int v : d.faceVertices) d.isFace[v] = 1;
+  d.triangles = render::triangulatePolygons(d.rig.faceOffsets, d.rig.faceIndices);
+  d.edges = render::polygonEdges(d.rig.faceOffsets, d.rig.faceIndices);
+  d.vertexArea.assign(nv, 0.0f);
+  for (size_t t = 0; t + 2 < d.triangles.size(); t += 3) {
+    const Eigen::Vector3d a = d.rig.neutral.row(d.triangles[t]), b = d.rig.neutral.row(d.triangles[t + 1]),
+                          c = d.rig.neutral.row(d.triangles[t + 2]);
+    const float third = static_cast<float>((b - a).cross(c - a).norm() / 6.0);
+    for (int k = 0; k < 3; ++k) d.vertexArea[d.triangles[t + k]] += third;
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  auto grow = [&](int v) {
+    lo = lo.cwiseMin(d.rig.neutral.row(v).transpose());
+    hi = hi.cwiseMax(d.rig.neutral.row(v).transpose());
+  };
+  if (!d.faceVertices.empty())
+    for (int v : d.faceVertices) grow(v);
+  else
+    for (int v = 0; v < nv; ++v) grow(v);
+  d.center = (0.5 * (lo + hi)).cast<float>();
+  d.radius = static_cast<float>(0.5 * (hi - lo).norm());
+}
+}  // namespace
+
 std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core::RetargetSetup& setup,
                                        const LoadProgress& progress) {
   auto t0 = std::chrono::steady_clock::now();
@@ -40,7 +126,7 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
     doc->rig = std::move(scene.rig);
     doc->take = std::move(scene.take);
     doc->map = std::move(scene.map);
-    doc->markerVertices = std::move(scene.markerVertices);
+    doc->fileMarkerVertices = std::move(scene.markerVertices);
     doc->truth = std::move(scene.truth);
   } else {
     checkExists(source.rig, "rig");
@@ -58,7 +144,7 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
     to.fps = source.fps;
     doc->take = core::loadTake(source.take, to);
     if (!source.map.empty()) doc->map = core::readMarkerMap(source.map, doc->rig.numVertices());
-    doc->markerVertices =
+    doc->fileMarkerVertices =
         core::resolveMarkerVertices(doc->take, source.map.empty() ? nullptr : &doc->map, doc->rig.numVertices());
     if (!source.truth.empty()) {
       report(0.65, "loading truth");
@@ -66,29 +152,36 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
       core::checkTruth(doc->truth, doc->rig.numVertices(), doc->take.numFrames(), source.truth);
     }
   }
-  report(0.7, "building the feature graph and blending weights");
-  doc->retargeter = std::make_unique<core::Retargeter>(doc->rig, doc->take, doc->markerVertices, setup);
-  report(0.95, "preparing the viewport");
-  const int nv = doc->rig.numVertices();
-  doc->owner.resize(nv);
-  for (int v = 0; v < nv; ++v) doc->owner[v] = doc->retargeter->blender().dominantFeature(v);
-  doc->faceVertices = doc->rig.movingVertices();
-  doc->isFace.assign(nv, 0);
-  for (int v : doc->faceVertices) doc->isFace[v] = 1;
-  doc->triangles = render::triangulatePolygons(doc->rig.faceOffsets, doc->rig.faceIndices);
-  doc->edges = render::polygonEdges(doc->rig.faceOffsets, doc->rig.faceIndices);
-  const std::vector<int>& box = doc->faceVertices.empty() ? std::vector<int>{} : doc->faceVertices;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
-  auto grow = [&](int v) {
-    lo = lo.cwiseMin(doc->rig.neutral.row(v).transpose());
-    hi = hi.cwiseMax(doc->rig.neutral.row(v).transpose());
+  prepareDocument(*doc, setup, report);
+  prepareGeometry(*doc);
+  doc->loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report(1.0, "ready");
+  return doc;
+}
+
+std::unique_ptr<Document> rebuildDocument(const Document& base, const DocumentSource& source,
+                                          const core::RetargetSetup& setup, const LoadProgress& progress) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto report = [&](double x, const std::string& stage) {
+    if (progress && !progress(x, stage)) throw core::Cancelled();
   };
-  if (!box.empty())
-    for (int v : box) grow(v);
-  else
-    for (int v = 0; v < nv; ++v) grow(v);
-  doc->center = (0.5 * (lo + hi)).cast<float>();
-  doc->radius = static_cast<float>(0.5 * (hi - lo).norm());
+  report(0.0, "copying the rig and take");
+  auto doc = std::make_unique<Document>();
+  doc->source = source;
+  doc->rig = base.rig;
+  doc->take = base.take;
+  doc->fileMap = base.fileMap;
+  doc->map = base.fileMap;
+  doc->fileMarkerVertices = base.fileMarkerVertices;
+  report(0.3, "rebuilding with the edited map");
+  prepareDocument(*doc, setup, [&](double x, const std::string& stage) { report(0.3 + 0.7 * x, stage); });
+  doc->faceVertices = base.faceVertices;
+  doc->isFace = base.isFace;
+  doc->triangles = base.triangles;
+  doc->edges = base.edges;
+  doc->vertexArea = base.vertexArea;
+  doc->center = base.center;
+  doc->radius = base.radius;
   doc->loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report(1.0, "ready");
   return doc;
@@ -100,6 +193,17 @@ DocumentLoader::~DocumentLoader() {
 }
 
 void DocumentLoader::start(const DocumentSource& source, const core::RetargetSetup& setup) {
+  rebuild_ = false;
+  run([source, setup](const LoadProgress& p) { return loadDocument(source, setup, p); });
+}
+
+void DocumentLoader::startRebuild(const Document& base, const DocumentSource& source,
+                                  const core::RetargetSetup& setup) {
+  run([&base, source, setup](const LoadProgress& p) { return rebuildDocument(base, source, setup, p); });
+  rebuild_ = true;
+}
+
+void DocumentLoader::run(std::function<std::unique_ptr<Document>(const LoadProgress&)> work) {
   cancel();
   wait();
   cancel_ = false;
@@ -111,9 +215,9 @@ void DocumentLoader::start(const DocumentSource& source, const core::RetargetSet
     result_.reset();
   }
   state_ = State::Running;
-  thread_ = std::thread([this, source, setup] {
+  thread_ = std::thread([this, work = std::move(work)] {
     try {
-      auto doc = loadDocument(source, setup, [this](double x, const std::string& stage) {
+      auto doc = work([this](double x, const std::string& stage) {
         progress_ = x;
         std::lock_guard<std::mutex> lock(mutex_);
         stage_ = stage;

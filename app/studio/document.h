@@ -11,6 +11,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/retarget/retargeter.h"
@@ -28,9 +29,21 @@ struct DocumentSource {
   std::string map;    ///< marker map CSV (empty: markers named v<index>)
   std::string truth;  ///< optional truth PC2 of the same take
   double fps = 60.0;  ///< frame rate when the take does not say
+  /// Map corrections made in the studio and not yet saved to a map file: marker name -> rig vertex, applied over
+  /// the map file (or the embedded default's map, or the `v<index>` names). Saved in sessions so none are lost.
+  std::vector<std::pair<std::string, int>> mapEdits;
+  /// Alignment choices that belong to the take (blendmap retarget's --displacement, --stable, --neutral-frame):
+  /// real actors (AnimFace) need displacements from the take's own neutral frame.
+  bool takeDisplacement = false;
+  std::vector<std::string> stableMarkers;  ///< markers that remove head motion (empty: chosen automatically)
+  int neutralFrame = -1;                   ///< take frame number of the neutral (-1: the first frame)
   bool operator==(const DocumentSource& o) const {
-    return demo == o.demo && rig == o.rig && take == o.take && map == o.map && truth == o.truth && fps == o.fps;
+    return demo == o.demo && rig == o.rig && take == o.take && map == o.map && truth == o.truth && fps == o.fps &&
+           mapEdits == o.mapEdits && takeDisplacement == o.takeDisplacement && stableMarkers == o.stableMarkers &&
+           neutralFrame == o.neutralFrame;
   }
+  /// The source's alignment choices applied over `setup`.
+  core::RetargetSetup applyTo(core::RetargetSetup setup) const;
   /// A short name for titles: "embedded default" or the take's file name.
   std::string displayName() const;
 };
@@ -39,15 +52,18 @@ struct Document {
   DocumentSource source;
   core::Rig rig;
   core::Take take;
-  core::MarkerMap map;
-  std::vector<int> markerVertices;     ///< rig vertex of each take marker
-  std::vector<Eigen::MatrixXd> truth;  ///< per frame, #V by 3 (empty: no truth)
+  core::MarkerMap fileMap;              ///< the map as its file (or the embedded default) has it
+  core::MarkerMap map;                  ///< the map in force: the file's (or the default's) with source.mapEdits
+  std::vector<int> fileMarkerVertices;  ///< rig vertex of each take marker as the map file (or names) says
+  std::vector<int> markerVertices;      ///< rig vertex of each take marker in force (with source.mapEdits)
+  std::vector<Eigen::MatrixXd> truth;   ///< per frame, #V by 3 (empty: no truth)
   std::unique_ptr<core::Retargeter> retargeter;
   std::vector<int> owner;           ///< per vertex: the feature that owns it (Blender::dominantFeature)
   std::vector<int> faceVertices;    ///< the moving vertices: "the face" for legends and coverage
   std::vector<char> isFace;         ///< per vertex: 1 when in faceVertices
   std::vector<uint32_t> triangles;  ///< the rig's polygons fan-triangulated
   std::vector<uint32_t> edges;      ///< the rig's polygon edges (wireframe)
+  std::vector<float> vertexArea;    ///< per vertex: a third of its triangles' area on the neutral (legend coverage)
   Eigen::Vector3f center = Eigen::Vector3f::Zero();  ///< centre of the face's bounding box, rig units
   float radius = 10.0f;                              ///< half its diagonal, rig units
   double loadSeconds = 0.0;
@@ -67,6 +83,26 @@ using LoadProgress = std::function<bool(double, const std::string&)>;
 std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core::RetargetSetup& setup,
                                        const LoadProgress& progress = {});
 
+/// A new document for the same rig and take with another marker map (`source.mapEdits` over `base`'s map file):
+/// copies the rig and take, builds a new Retargeter and the viewport data. The truth cache is not copied (it does
+/// not depend on the map); the caller moves it over from `base` (see adoptTruth). `base` is only read, so the UI
+/// may keep drawing it meanwhile.
+std::unique_ptr<Document> rebuildDocument(const Document& base, const DocumentSource& source,
+                                          const core::RetargetSetup& setup, const LoadProgress& progress = {});
+
+/// The rig vertex of every take marker after `edits` (marker name -> vertex) over `fileVertices`. Edits naming
+/// markers the take does not have are ignored.
+std::vector<int> editedMarkerVertices(const core::Take& take, const std::vector<int>& fileVertices,
+                                      const std::vector<std::pair<std::string, int>>& edits);
+
+/// Sets marker's override in `edits` to `vertex`, or drops it when `vertex` is the file's own (`fileVertex`).
+void setMapOverride(std::vector<std::pair<std::string, int>>& edits, const std::string& marker, int vertex,
+                    int fileVertex);
+
+/// The map a "Save map" writes: every take marker with its vertex from `vertices` (take order), then the map file's
+/// entries for markers the take does not have (so saving never drops a marker of another take).
+core::MarkerMap mapToSave(const Document& doc, const std::vector<int>& vertices);
+
 /// Loads a document on a worker thread; the UI polls it each frame.
 class DocumentLoader {
  public:
@@ -74,6 +110,11 @@ class DocumentLoader {
   ~DocumentLoader();
   /// Starts loading (cancelling a load in flight).
   void start(const DocumentSource& source, const core::RetargetSetup& setup);
+  /// Starts rebuildDocument(base, source, setup) (cancelling a load in flight). `base` must stay alive and
+  /// unchanged until the rebuild ends (the app only replaces its document through this loader).
+  void startRebuild(const Document& base, const DocumentSource& source, const core::RetargetSetup& setup);
+  /// The document in flight (or done) is a rebuild of another (not a fresh load).
+  bool rebuilding() const { return rebuild_; }
   State state() const { return state_.load(); }
   double progress() const { return progress_.load(); }
   std::string stage() const;
@@ -86,7 +127,9 @@ class DocumentLoader {
   void wait();
 
  private:
+  void run(std::function<std::unique_ptr<Document>(const LoadProgress&)> work);
   std::thread thread_;
+  bool rebuild_ = false;
   std::atomic<State> state_{State::Idle};
   std::atomic<double> progress_{0.0};
   std::atomic<bool> cancel_{false};

@@ -24,6 +24,10 @@ const char* kUsage =
     "  --map PATH          marker map CSV (default: markers named v<index>)\n"
     "  --truth PATH        truth PC2 of the take (dense error, colouring by error against it)\n"
     "  --fps F             frame rate when the take does not say (default 60)\n"
+    "  --displacement rig|take  targets relative to the rig neutral (default) or to the take's neutral frame\n"
+    "                      (real actors, e.g. AnimFace), as in blendmap retarget\n"
+    "  --stable M1,M2,...  markers that remove head motion (default: those the poses move least)\n"
+    "  --neutral-frame N   take frame number of the neutral frame (default: the first)\n"
     "  --session FILE      open a saved session (JSON)\n"
     "solver:\n"
     "  --solver bp|independent   --ks K   --kt K   --max-sweeps N   --damping D\n"
@@ -36,6 +40,10 @@ const char* kUsage =
     "  --wireframe         draw polygon edges\n"
     "  --hide LAYERS       comma list of layers to hide: targets, reconstructed, errors, markers (all three), face,\n"
     "                      metrics\n"
+    "marker map:\n"
+    "  --map-mode          start in the marker map mode (M), marker names shown\n"
+    "  --select-marker M   select marker M in the map mode\n"
+    "  --remap M:V         re-map marker M to rig vertex V once the take is open, as a click would (repeatable)\n"
     "headless:\n"
     "  --screenshot PNG    render the real window once the frame is solved, write PNG (+ PNG.json describing the\n"
     "                      viewports, their markers on screen and their legends) and exit\n"
@@ -43,6 +51,8 @@ const char* kUsage =
     "                      print JSON and exit\n"
     "  --measure-out FILE  also write that JSON here\n"
     "  --timeout S         give up headless runs after S seconds (default 600)\n"
+    "  --hover X,Y         headless: hover pixel (X, Y) of the first viewport, so the screenshot shows the inspector\n"
+    "  --show WINDOW       headless: open the help or the file browser before the screenshot (help, browser)\n"
     "  --config-dir DIR    where recent files and the autosave go\n\n"
     "exit codes: 0 ok, 1 a file could not be loaded, 2 bad arguments, 3 no display / no OpenGL 3.3, 4 rendering or\n"
     "writing the screenshot failed.\n\n";
@@ -90,6 +100,10 @@ int run(int argc, char** argv) {
       w.measure = true;
       continue;
     }
+    if (flag("map-mode")) {
+      o.view.mapEdit.active = true;
+      continue;
+    }
     if (i + 1 >= argc) throw UsageError("--" + opt + " needs a value (see --help)");
     const std::string v = argv[++i];
     if (opt == "rig")
@@ -102,7 +116,32 @@ int run(int argc, char** argv) {
       o.source.truth = v;
     else if (opt == "fps")
       o.source.fps = number(opt, v, 1e-3, 1e5);
-    else if (opt == "session")
+    else if (opt == "displacement") {
+      if (v != "rig" && v != "take") throw UsageError("--displacement expects rig or take (got '" + v + "')");
+      o.source.takeDisplacement = v == "take";
+    } else if (opt == "stable") {
+      std::stringstream ss(v);
+      std::string m;
+      while (std::getline(ss, m, ','))
+        if (!m.empty()) o.source.stableMarkers.push_back(m);
+    } else if (opt == "neutral-frame")
+      o.source.neutralFrame = static_cast<int>(number(opt, v, 0, 1e9));
+    else if (opt == "select-marker") {
+      o.startupMarker = v;
+      o.view.mapEdit.active = true;
+    } else if (opt == "remap") {
+      const size_t c = v.rfind(':');
+      if (c == std::string::npos || c == 0) throw UsageError("--remap expects MARKER:VERTEX (got '" + v + "')");
+      o.startupRemaps.emplace_back(v.substr(0, c), static_cast<int>(number("remap", v.substr(c + 1), 0, 1e9)));
+    } else if (opt == "hover") {
+      const size_t c = v.find(',');
+      if (c == std::string::npos) throw UsageError("--hover expects X,Y pixels (got '" + v + "')");
+      w.hoverX = static_cast<float>(number("hover", v.substr(0, c), 0, 1e5));
+      w.hoverY = static_cast<float>(number("hover", v.substr(c + 1), 0, 1e5));
+    } else if (opt == "show") {
+      if (v != "help" && v != "browser") throw UsageError("--show expects help or browser (got '" + v + "')");
+      w.showWindow = v;
+    } else if (opt == "session")
       o.sessionPath = v;
     else if (opt == "solver")
       o.params.solver = core::parseSolverKind(v);

@@ -66,6 +66,23 @@ core::Json sessionToJson(const Session& s, const std::string& sessionPath) {
     putPath(doc, "map", s.source.map, sessionPath);
     putPath(doc, "truth", s.source.truth, sessionPath);
     doc.set("fps", s.source.fps);
+    if (s.source.takeDisplacement) doc.set("displacement", "take");
+    if (!s.source.stableMarkers.empty()) {
+      core::Json st = core::Json::array();
+      for (const auto& m : s.source.stableMarkers) st.push(m);
+      doc.set("stable", st);
+    }
+    if (s.source.neutralFrame >= 0) doc.set("neutral_frame", s.source.neutralFrame);
+  }
+  if (!s.source.mapEdits.empty()) {
+    core::Json edits = core::Json::array();
+    for (const auto& [marker, vertex] : s.source.mapEdits) {
+      core::Json e = core::Json::object();
+      e.set("marker", marker);
+      e.set("vertex", vertex);
+      edits.push(e);
+    }
+    doc.set("map_edits", edits);
   }
   j.set("document", doc);
   core::Json p = core::Json::object();
@@ -124,7 +141,14 @@ Session sessionFromJson(const core::Json& j, const std::string& sessionPath) {
         s.source.map = getPath(*d, "map", sessionPath);
         s.source.truth = getPath(*d, "truth", sessionPath);
         s.source.fps = d->numberOr("fps", 60.0);
+        s.source.takeDisplacement = d->stringOr("displacement", "rig") == "take";
+        if (const core::Json* st = d->find("stable"); st && st->isArray())
+          for (const core::Json& m : st->asArray()) s.source.stableMarkers.push_back(m.asString());
+        s.source.neutralFrame = static_cast<int>(d->numberOr("neutral_frame", -1));
       }
+      if (const core::Json* edits = d->find("map_edits"); edits && edits->isArray())
+        for (const core::Json& e : edits->asArray())
+          s.source.mapEdits.emplace_back(e.stringOr("marker", ""), static_cast<int>(e.numberOr("vertex", -1)));
     }
     if (const core::Json* p = j.find("params")) {
       s.params.solver = core::parseSolverKind(p->stringOr("solver", "bp"));

@@ -11,6 +11,7 @@
 #include "app/studio/inspector.h"
 #include "app/studio/picking.h"
 #include "core/metrics/metrics.h"
+#include "core/take/marker_map_edit.h"
 #include "core/util/error.h"
 
 namespace blendmap::studio {
@@ -78,6 +79,8 @@ void StudioApp::error(const std::string& message) {
 
 void StudioApp::startLoad(const DocumentSource& source) {
   pendingSource_ = source;
+  rebuildRunning_ = false;  // a fresh load replaces any rebuild in flight
+  rebuildQueued_.reset();
   if (options_.synchronousLoad) {
     try {
       adopt(loadDocument(source, options_.setup));
@@ -95,20 +98,26 @@ void StudioApp::startLoad(const DocumentSource& source) {
   model_.loadStage = "starting";
 }
 
-void StudioApp::adopt(std::unique_ptr<Document> doc) {
+void StudioApp::adopt(std::unique_ptr<Document> doc, bool rebuilt) {
   export_.cancel();
   export_.wait();
   exportQueued_.reset();
   scheduler_.reset();  // joins the worker, which refers to the old document
+  rebuilt = rebuilt && doc_ != nullptr;
+  // A rebuild for an edited map keeps the truth (it does not depend on the map), the view, the camera, the frame
+  // and the pose-set colours (same rig, same pose sets).
+  if (rebuilt) doc->truth = std::move(doc_->truth);
   doc_ = std::move(doc);
-  palette_.clear();
+  if (!rebuilt) palette_.clear();
   for (ViewSlot& s : slots_) {
+    s.builtDoc = nullptr;
+    s.builtMapKey = 0;
+    if (rebuilt) continue;  // keep showing the last mesh until the new solution is drawn
     s.mesh.triangles = doc_->triangles;
     s.mesh.edges = doc_->edges;
     s.mesh.setPositions(toFloat(doc_->rig.neutral));
     s.mesh.setColors(render::Points3f::Constant(doc_->rig.numVertices(), 3, 0.7f));
     s.mesh.dirty = render::kDirtyAll;
-    s.builtDoc = nullptr;
     s.hasSolution = false;
     s.targets.positions.resize(0, 3);
     s.reconstructed.positions.resize(0, 3);
@@ -129,8 +138,22 @@ void StudioApp::adopt(std::unique_ptr<Document> doc) {
   model_.bp = ui::SolverView{};
   model_.independent = ui::SolverView{};
   model_.inspector = ui::InspectorModel{};
+  model_.mapEditor = ui::MapEditorModel{};
   pops_.clear();
   modelRevision_ = 0;
+  inspectorKey_ = 0;
+  if (rebuilt) {
+    scheduler_ = std::make_unique<SolveScheduler>(*doc_, options_.scheduler);
+    model_.lastVisibleSolveMs = scheduler_->setParams(params_, playback_.frame);
+    model_.statusLine = "rebuilt for the edited marker map in " + std::to_string(doc_->loadSeconds).substr(0, 4) +
+                        " s; re-solving the take";
+    return;
+  }
+  mapUndo_.clear();
+  mapShown_ = MapEdit{};
+  mapDirty_ = !doc_->source.mapEdits.empty();  // edits restored from a session are in no map file yet
+  view_.mapEdit.marker = -1;
+  view_.mapEdit.pickingVertex = false;
   if (!doc_->source.demo) {
     recent_.add(doc_->source.take);
     recent_.save();
@@ -162,12 +185,38 @@ void StudioApp::adopt(std::unique_ptr<Document> doc) {
     model_.lastVisibleSolveMs = scheduler_->setParams(params_, playback_.frame);
   }
   model_.statusLine = "opened " + model_.documentName + " in " + std::to_string(doc_->loadSeconds).substr(0, 4) + " s";
+  applyStartupEdits();
+}
+
+void StudioApp::applyStartupEdits() {
+  if (startupEditsDone_ || !doc_) return;
+  startupEditsDone_ = true;
+  for (const auto& [name, vertex] : options_.startupRemaps) {
+    const auto& names = doc_->take.markerNames;
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      error("--remap: the take has no marker '" + name + "'");
+      continue;
+    }
+    remapMarker(static_cast<int>(it - names.begin()), vertex);
+  }
+  if (!options_.startupMarker.empty()) {
+    const auto& names = doc_->take.markerNames;
+    const auto it = std::find(names.begin(), names.end(), options_.startupMarker);
+    if (it == names.end())
+      error("--select-marker: the take has no marker '" + options_.startupMarker + "'");
+    else
+      selectMapMarker(static_cast<int>(it - names.begin()));
+    view_.mapEdit.pickingVertex = false;
+  }
 }
 
 void StudioApp::applySession(const Session& s, bool includeDocument) {
   (void)includeDocument;
   params_ = editParams_ = s.params;
+  const ui::MapEditState mapEdit = view_.mapEdit;  // not part of a session
   view_ = s.view;
+  view_.mapEdit = mapEdit;
   if (s.hasCamera) camera_ = s.camera;
   playback_.frame = s.playback.frame;
   playback_.loop = s.playback.loop;
@@ -485,18 +534,50 @@ void StudioApp::update(double now) {
   // Documents.
   switch (loader_.state()) {
     case DocumentLoader::State::Running:
+      if (loader_.rebuilding()) {
+        model_.mapEditor.rebuilding = true;
+        model_.mapEditor.rebuildProgress = loader_.progress();
+        model_.mapEditor.rebuildStage = loader_.stage();
+        break;
+      }
       model_.loading = true;
       model_.loadProgress = loader_.progress();
       model_.loadStage = loader_.stage();
       break;
     case DocumentLoader::State::Done: {
+      const bool rebuilt = loader_.rebuilding();
       auto doc = loader_.take();
+      if (rebuilt) {
+        rebuildRunning_ = false;
+        if (rebuildQueued_) {
+          // Edited again meanwhile: this result is already out of date.
+          const DocumentSource next = *rebuildQueued_;
+          rebuildQueued_.reset();
+          startRebuild(next);
+        } else if (doc) {
+          adopt(std::move(doc), true);
+        }
+        break;
+      }
       if (doc) adopt(std::move(doc));
       startup_ = false;
       break;
     }
     case DocumentLoader::State::Failed: {
       const std::string e = loader_.takeError();
+      if (loader_.rebuilding()) {
+        rebuildRunning_ = false;
+        error("Could not rebuild the problem with the edited marker map:\n" + e +
+              "\n\nThe last correction was taken back.");
+        if (!mapUndo_.empty()) mapUndo_.pop_back();
+        mapShown_ = MapEdit{};
+        if (rebuildQueued_) {
+          const DocumentSource next = *rebuildQueued_;
+          rebuildQueued_.reset();
+          startRebuild(next);
+        }
+        break;
+      }
       model_.loading = false;
       if (startup_) startupError_ = e;
       error("Could not open " + pendingSource_.displayName() + ":\n" + e +
@@ -534,6 +615,7 @@ void StudioApp::update(double now) {
   refreshViews();
   updateModels(now);
   updateInspector();
+  updateMapModel();
 
   // Export.
   std::string err, folder;
@@ -585,7 +667,10 @@ void StudioApp::refreshViews() {
     slots_[1].baseline = true;
     slots_[1].builtDoc = nullptr;
   }
-  for (int i = 0; i < numViews(); ++i) updateSlot(slots_[i]);
+  for (int i = 0; i < numViews(); ++i) {
+    updateSlot(slots_[i]);
+    updateMapSlot(slots_[i]);
+  }
   model_.colorBar = slots_[0].bar;
 }
 
@@ -597,6 +682,11 @@ render::ViewContent StudioApp::content(int i) {
   if (view_.layers.errors) c.lines.push_back(&s.errors);
   if (view_.layers.reconstructed) c.points.push_back(&s.reconstructed);
   if (view_.layers.targets) c.points.push_back(&s.targets);
+  if (view_.mapEdit.active) {
+    c.lines.push_back(&s.mapLines);
+    c.points.push_back(&s.mapHalo);
+    c.points.push_back(&s.mapPoints);
+  }
   return c;
 }
 
@@ -610,7 +700,7 @@ render::DrawStyle StudioApp::style(int i) const {
 }
 
 bool StudioApp::settled() const {
-  if (!doc_ || !scheduler_ || loading()) return false;
+  if (!doc_ || !scheduler_ || loading() || rebuilding()) return false;
   const int f = playback_.frame;
   if (!scheduler_->solvedThrough(false, f)) return false;
   if (view_.mode != ui::ViewMode::Bp && !scheduler_->solvedThrough(true, f)) return false;
@@ -680,6 +770,30 @@ core::Json StudioApp::describeViews() const {
     v.set("frame_flips", sv.frame.flips);
     v.set("frame_marker_rms", sv.frame.markerRms);
     v.set("take_label_flips", sv.take.labelFlips);
+    if (view_.mapEdit.active && doc_) {
+      // The map overlay: the selected marker's target and the last correction's old and new vertex, on screen.
+      core::Json mj = core::Json::object();
+      auto put = [&](const char* key, const Eigen::Vector3f& p) {
+        Eigen::Vector3f px;
+        if (!std::isfinite(p.x()) || !camera_.project(p, r.width, r.height, px)) return;
+        core::Json a = core::Json::array();
+        a.push(static_cast<double>(r.x + px.x()));
+        a.push(static_cast<double>(r.y + px.y()));
+        mj.set(key, a);
+      };
+      const int sel = view_.mapEdit.marker, nv = static_cast<int>(s.mesh.positions.rows());
+      if (sel >= 0 && sel < s.markerPositions.rows()) {
+        mj.set("selected", doc_->take.markerNames[sel]);
+        put("selected_target", s.markerPositions.row(sel).transpose());
+      }
+      if (mapShown_.marker >= 0 && mapShown_.from >= 0 && mapShown_.to >= 0 && mapShown_.from < nv &&
+          mapShown_.to < nv) {
+        mj.set("edited", doc_->take.markerNames[mapShown_.marker]);
+        put("old_vertex", s.mesh.positions.row(mapShown_.from).transpose());
+        put("new_vertex", s.mesh.positions.row(mapShown_.to).transpose());
+      }
+      v.set("map", mj);
+    }
     views.push(v);
   }
   j.set("views", views);
@@ -688,7 +802,7 @@ core::Json StudioApp::describeViews() const {
 
 Session StudioApp::currentSession() const {
   Session s;
-  s.source = doc_ ? doc_->source : pendingSource_;
+  s.source = doc_ ? requestedSource() : pendingSource_;
   s.params = params_;
   s.camera = camera_;
   s.hasCamera = true;
@@ -903,7 +1017,7 @@ void StudioApp::hover(int view, float x, float y) {
 }
 
 void StudioApp::requestQuit() {
-  if (model_.unsaved && options_.persistent)
+  if ((model_.unsaved || mapDirty_) && options_.persistent)
     model_.quitPrompt = true;
   else
     quit_ = true;
@@ -920,6 +1034,304 @@ void StudioApp::answerQuit(bool save, bool quit) {
 
 void StudioApp::dismissError() {
   model_.errorMessage.clear();
+}
+
+// --- Marker map editing ---------------------------------------------------------------------------------------
+
+const DocumentSource& StudioApp::requestedSource() const {
+  if (rebuildQueued_) return *rebuildQueued_;
+  if (rebuildRunning_) return rebuildSource_;
+  return doc_ ? doc_->source : pendingSource_;
+}
+
+std::vector<int> StudioApp::requestedMarkerVertices() const {
+  if (!doc_) return {};
+  return editedMarkerVertices(doc_->take, doc_->fileMarkerVertices, requestedSource().mapEdits);
+}
+
+bool StudioApp::rebuilding() const {
+  return rebuildRunning_ || rebuildQueued_.has_value();
+}
+
+void StudioApp::startRebuild(const DocumentSource& source) {
+  if (!doc_) return;
+  if (options_.synchronousLoad) {
+    try {
+      adopt(rebuildDocument(*doc_, source, options_.setup), true);
+    } catch (const std::exception& e) {
+      error(std::string("Could not rebuild the problem with the edited marker map:\n") + e.what());
+      if (!mapUndo_.empty()) mapUndo_.pop_back();
+    }
+    return;
+  }
+  if (rebuildRunning_) {
+    rebuildQueued_ = source;  // started when the running one ends (joining it here could block the UI)
+    return;
+  }
+  rebuildSource_ = source;
+  rebuildRunning_ = true;
+  loader_.startRebuild(*doc_, source, options_.setup);
+  model_.mapEditor.rebuilding = true;
+  model_.mapEditor.rebuildProgress = 0.0;
+  model_.mapEditor.rebuildStage = "starting";
+}
+
+void StudioApp::selectMapMarker(int marker) {
+  ui::MapEditState& me = view_.mapEdit;
+  if (!doc_ || marker < 0 || marker >= doc_->take.numMarkers()) {
+    me.marker = -1;
+    me.pickingVertex = false;
+    return;
+  }
+  me.active = true;
+  me.marker = marker;
+  me.pickingVertex = true;
+  model_.statusLine = "marker " + doc_->take.markerNames[marker] +
+                      " selected: click the face where it belongs (Esc: " + "keep it where it is)";
+}
+
+void StudioApp::mapClick(int view, float x, float y) {
+  if (!doc_ || view < 0 || view >= numViews() || view >= static_cast<int>(rects_.size())) return;
+  ViewSlot& slot = slots_[view];
+  const render::ViewRect& rect = rects_[view];
+  ui::MapEditState& me = view_.mapEdit;
+  if (!me.pickingVertex || me.marker < 0) {
+    int m = pickMarker(slot.markerPositions, camera_, rect.width, rect.height, x, y, 8.0f);
+    if (m < 0) m = pickMarker(slot.reconstructed.positions, camera_, rect.width, rect.height, x, y, 8.0f);
+    if (m >= 0)
+      selectMapMarker(m);
+    else
+      model_.statusLine = "no marker there: click a marker's disc, or choose one from the Marker map list";
+    return;
+  }
+  const render::Ray ray = camera_.ray(x, y, rect.width, rect.height);
+  const MeshHit hit = pickMesh(slot.mesh.positions, doc_->triangles, ray);
+  if (!hit.hit) {
+    model_.statusLine = "that click missed the face; click the face where " + doc_->take.markerNames[me.marker] +
+                        " belongs (Esc: keep it)";
+    return;
+  }
+  me.pickingVertex = false;
+  remapMarker(me.marker, hit.vertex);
+}
+
+void StudioApp::remapMarker(int marker, int vertex) {
+  if (!doc_) return;
+  if (loading() && !loader_.rebuilding()) return error("Wait for the document to finish loading.");
+  if (marker < 0 || marker >= doc_->take.numMarkers()) return error("No such marker.");
+  if (vertex < 0 || vertex >= doc_->rig.numVertices())
+    return error("Vertex " + std::to_string(vertex) + " is outside the rig (0.." +
+                 std::to_string(doc_->rig.numVertices() - 1) + ").");
+  const std::vector<int> current = requestedMarkerVertices();
+  const std::string& name = doc_->take.markerNames[marker];
+  if (current[marker] == vertex) {
+    model_.statusLine = name + " is already on vertex " + std::to_string(vertex);
+    return;
+  }
+  DocumentSource s = requestedSource();
+  setMapOverride(s.mapEdits, name, vertex, doc_->fileMarkerVertices[marker]);
+  mapUndo_.push_back(MapEdit{marker, current[marker], vertex});
+  mapShown_ = mapUndo_.back();
+  mapDirty_ = true;
+  markUnsaved();
+  model_.statusLine = name + ": vertex " + std::to_string(current[marker]) + " -> " + std::to_string(vertex) +
+                      (doc_->isFace[vertex] ? ""
+                                            : " (no pose moves that vertex: the marker will tell the solver "
+                                              "nothing there)") +
+                      "; rebuilding";
+  startRebuild(s);
+  updateMapModel();
+}
+
+void StudioApp::undoMapEdit() {
+  if (!doc_ || mapUndo_.empty()) return;
+  if (loading() && !loader_.rebuilding()) return;
+  const MapEdit e = mapUndo_.back();
+  mapUndo_.pop_back();
+  DocumentSource s = requestedSource();
+  const std::string& name = doc_->take.markerNames[e.marker];
+  setMapOverride(s.mapEdits, name, e.from, doc_->fileMarkerVertices[e.marker]);
+  mapShown_ = MapEdit{e.marker, e.to, e.from};
+  mapDirty_ = true;
+  markUnsaved();
+  model_.statusLine = "undid " + name + " " + std::to_string(e.from) + " -> " + std::to_string(e.to) + "; rebuilding";
+  startRebuild(s);
+  updateMapModel();
+}
+
+void StudioApp::saveMap(const std::string& path) {
+  if (!doc_) return error("Nothing to save yet.");
+  if (path.empty()) return error("Choose where to save the marker map.");
+  if (rebuilding())
+    return error(
+        "The problem is still being rebuilt for the last correction; save again when the "
+        "Marker map panel says it is done (a few seconds).");
+  const std::vector<int> vertices = requestedMarkerVertices();
+  try {
+    const core::MarkerMap map = mapToSave(*doc_, vertices);
+    int moved = 0;
+    for (size_t m = 0; m < vertices.size(); ++m) moved += vertices[m] != doc_->fileMarkerVertices[m];
+    const std::string from =
+        doc_->source.demo ? std::string("the embedded default")
+                          : (doc_->source.map.empty() ? std::string("the v<index> names") : fileName(doc_->source.map));
+    core::saveMarkerMap(map, path,
+                        "corrected in blendmap-studio from " + from + ": " + std::to_string(moved) + " marker" +
+                            (moved == 1 ? "" : "s") + " moved");
+    doc_->fileMap = map;
+    doc_->map = map;
+    doc_->fileMarkerVertices = vertices;
+    std::error_code ec;
+    const fs::path abs = fs::absolute(path, ec);
+    if (!doc_->source.demo) {
+      doc_->source.map = ec ? path : abs.lexically_normal().string();
+      doc_->source.mapEdits.clear();  // the file holds them now
+    }
+    pendingSource_ = doc_->source;
+    mapDirty_ = false;
+    markUnsaved();  // the session now refers to the new map file
+    recent_.add(path);
+    recent_.save();
+    model_.recentFiles = recent_.list();
+    model_.statusLine = "saved the marker map to " + path;
+    updateMapModel();
+  } catch (const std::exception& e) {
+    error(std::string("Could not save the marker map: ") + e.what());
+  }
+}
+
+void StudioApp::updateMapSlot(ViewSlot& slot) {
+  const ui::MapEditState& me = view_.mapEdit;
+  if (!doc_ || !me.active) return;
+  const std::vector<int> vertices = requestedMarkerVertices();
+  const int nm = doc_->take.numMarkers();
+  uint64_t key = mix(mix(slot.builtRevision + 11, static_cast<uint64_t>(slot.builtFrame + 2)),
+                     mix(static_cast<uint64_t>(me.marker + 3), reinterpret_cast<uintptr_t>(doc_.get())));
+  key = mix(key, mix(static_cast<uint64_t>(mapShown_.marker + 5),
+                     mix(static_cast<uint64_t>(mapShown_.from + 7), static_cast<uint64_t>(mapShown_.to + 9))));
+  if (me.marker >= 0 && me.marker < nm) key = mix(key, static_cast<uint64_t>(vertices[me.marker] + 13));
+  key = mix(key, static_cast<uint64_t>(slot.mesh.positions.rows()));
+  if (key == slot.builtMapKey) return;
+  slot.builtMapKey = key;
+  const render::Points3f& mesh = slot.mesh.positions;
+  const int nv = static_cast<int>(mesh.rows());
+  std::vector<Eigen::RowVector3f> pts, cols, lines, lineCols, halo;
+  auto vertexAt = [&](int v) { return v >= 0 && v < nv ? Eigen::RowVector3f(mesh.row(v)) : Eigen::RowVector3f(); };
+  const Eigen::RowVector3f oldColor(1.0f, 0.32f, 0.18f), newColor(0.2f, 1.0f, 0.35f), selColor(1.0f, 0.85f, 0.1f),
+      vertColor(0.1f, 0.85f, 1.0f);
+  if (mapShown_.marker >= 0 && mapShown_.from >= 0 && mapShown_.to >= 0 && mapShown_.from < nv && mapShown_.to < nv) {
+    pts.push_back(vertexAt(mapShown_.from));
+    cols.push_back(oldColor);
+    pts.push_back(vertexAt(mapShown_.to));
+    cols.push_back(newColor);
+    lines.push_back(vertexAt(mapShown_.from));
+    lines.push_back(vertexAt(mapShown_.to));
+    lineCols.push_back(oldColor);
+    lineCols.push_back(newColor);
+  }
+  if (me.marker >= 0 && me.marker < nm) {
+    const int v = vertices[me.marker];
+    if (v >= 0 && v < nv && !(mapShown_.marker == me.marker && mapShown_.to == v)) {
+      pts.push_back(vertexAt(v));
+      cols.push_back(vertColor);
+    }
+    if (me.marker < slot.markerPositions.rows() && std::isfinite(slot.markerPositions(me.marker, 0))) {
+      const Eigen::RowVector3f t = slot.markerPositions.row(me.marker);
+      halo.push_back(t);
+      if (v >= 0 && v < nv) {
+        lines.push_back(t);
+        lines.push_back(vertexAt(v));
+        lineCols.push_back(selColor);
+        lineCols.push_back(selColor);
+      }
+    }
+  }
+  auto fill = [](render::Points3f& out, const std::vector<Eigen::RowVector3f>& rows) {
+    out.resize(static_cast<Eigen::Index>(rows.size()), 3);
+    for (size_t k = 0; k < rows.size(); ++k) out.row(static_cast<Eigen::Index>(k)) = rows[k];
+  };
+  fill(slot.mapHalo.positions, halo);
+  slot.mapHalo.colors = render::Points3f::Zero(slot.mapHalo.positions.rows(), 3);
+  for (Eigen::Index k = 0; k < slot.mapHalo.colors.rows(); ++k) slot.mapHalo.colors.row(k) = selColor;
+  slot.mapHalo.size = 24.0f;
+  fill(slot.mapPoints.positions, pts);
+  fill(slot.mapPoints.colors, cols);
+  slot.mapPoints.size = 12.0f;
+  fill(slot.mapLines.positions, lines);
+  fill(slot.mapLines.colors, lineCols);
+  slot.mapHalo.overlay = slot.mapPoints.overlay = slot.mapLines.overlay = true;
+  slot.mapHalo.dirty = slot.mapPoints.dirty = slot.mapLines.dirty = render::kDirtyAll;
+}
+
+void StudioApp::updateMapModel() {
+  ui::MapEditorModel& mm = model_.mapEditor;
+  mm.rebuilding = rebuilding();
+  if (!mm.rebuilding) {
+    mm.rebuildProgress = 0.0;
+    mm.rebuildStage.clear();
+  }
+  if (!doc_) return;
+  const core::Take& take = doc_->take;
+  const int nm = take.numMarkers();
+  if (static_cast<int>(mm.markers.size()) != nm) {
+    mm.markers = take.markerNames;
+    mm.heldOut.assign(nm, 1);
+    for (int m : doc_->retargeter->featureMarkers()) mm.heldOut[m] = 0;
+  }
+  mm.vertices = requestedMarkerVertices();
+  mm.fileVertices = doc_->fileMarkerVertices;
+  mm.edited = 0;
+  for (int m = 0; m < nm; ++m) mm.edited += mm.vertices[m] != mm.fileVertices[m];
+  mm.unsaved = mapDirty_;
+  mm.mapPath = doc_->source.demo ? "" : doc_->source.map;
+  mm.canUndo = !mapUndo_.empty();
+  mm.undoText.clear();
+  if (mm.canUndo) {
+    const MapEdit& e = mapUndo_.back();
+    mm.undoText = take.markerNames[e.marker] + " " + std::to_string(e.from) + " -> " + std::to_string(e.to);
+  }
+  mm.lastMarker = mapShown_.marker;
+  mm.lastFrom = mapShown_.from;
+  mm.lastTo = mapShown_.to;
+  // Errors on the shown frame (first viewport): target marker to its vertex on the blended mesh.
+  const ViewSlot& slot = slots_[0];
+  mm.error.assign(nm, kNaN);
+  const int nv = static_cast<int>(slot.mesh.positions.rows());
+  for (int m = 0; m < nm && m < slot.markerPositions.rows(); ++m) {
+    const int v = doc_->markerVertices[m];
+    if (v < 0 || v >= nv || !std::isfinite(slot.markerPositions(m, 0))) continue;
+    mm.error[m] = (slot.markerPositions.row(m) - slot.mesh.positions.row(v)).norm();
+  }
+  const ui::MapEditState& me = view_.mapEdit;
+  if (!me.active)
+    mm.hint.clear();
+  else if (me.marker < 0)
+    mm.hint = "click a marker in the viewport, or choose one below";
+  else if (me.pickingVertex)
+    mm.hint = "click the face where " + take.markerNames[me.marker] + " belongs (Esc: keep it)";
+  else
+    mm.hint = take.markerNames[me.marker] + " selected; click another marker, or Re-pick to move it again";
+  // Names beside the markers.
+  mm.labels.clear();
+  if (!me.active || !me.showNames) return;
+  for (int i = 0; i < numViews() && i < static_cast<int>(rects_.size()); ++i) {
+    const ViewSlot& s = slots_[i];
+    const render::ViewRect& r = rects_[i];
+    const int snv = static_cast<int>(s.mesh.positions.rows());
+    for (int m = 0; m < nm; ++m) {
+      const int v = mm.vertices[m];
+      Eigen::Vector3f p;
+      if (m < s.markerPositions.rows() && std::isfinite(s.markerPositions(m, 0)))
+        p = s.markerPositions.row(m).transpose();
+      else if (v >= 0 && v < snv)
+        p = s.mesh.positions.row(v).transpose();
+      else
+        continue;
+      Eigen::Vector3f px;
+      if (!camera_.project(p, r.width, r.height, px)) continue;
+      if (px.x() < 0 || px.y() < 0 || px.x() >= r.width || px.y() >= r.height) continue;
+      mm.labels.push_back(ui::ScreenLabel{i, px.x(), px.y(), take.markerNames[m], m == me.marker});
+    }
+  }
 }
 
 }  // namespace blendmap::studio

@@ -36,6 +36,17 @@ struct StudioOptions {
   SchedulerOptions scheduler;     ///< background solving
   core::RetargetSetup setup;      ///< alignment, graph, cost and blend options of every document
   bool synchronousLoad = false;   ///< load documents on the calling thread (tests)
+  /// Map corrections applied once the first document is open (marker name -> vertex), as if clicked; for scripted
+  /// screenshots (--remap) and tests.
+  std::vector<std::pair<std::string, int>> startupRemaps;
+  /// Marker selected in the map mode once the first document is open (--select-marker); empty: none.
+  std::string startupMarker;
+};
+
+/// One map correction, for undo: take marker `marker` went from vertex `from` to vertex `to`.
+struct MapEdit {
+  int marker = -1;
+  int from = -1, to = -1;
 };
 
 /// One viewport's geometry, kept between frames; rebuilt only when what it shows changed.
@@ -55,6 +66,11 @@ struct ViewSlot {
   core::FrameSolution previous;  ///< frame - 1 (for label changes)
   ui::ColorBar bar;
   bool categorical = false;
+  // Map mode overlay: the selected marker and the last correction (old vertex -> new vertex).
+  render::PointLayer mapHalo;    ///< a large yellow disc under the selected marker
+  render::PointLayer mapPoints;  ///< old vertex (red), new vertex (green), the selected marker's vertex (cyan)
+  render::LineLayer mapLines;
+  uint64_t builtMapKey = 0;
 };
 
 class StudioApp : public ui::Actions {
@@ -125,10 +141,28 @@ class StudioApp : public ui::Actions {
   void requestQuit() override;
   void answerQuit(bool save, bool quit) override;
   void dismissError() override;
+  void mapClick(int view, float x, float y) override;
+  void selectMapMarker(int marker) override;
+  void remapMarker(int marker, int vertex) override;
+  void undoMapEdit() override;
+  void saveMap(const std::string& path) override;
+
+  /// The map edits made so far, oldest first (what Undo walks back).
+  const std::vector<MapEdit>& mapHistory() const { return mapUndo_; }
+  /// The document source with every map edit requested so far (the document in force may still be rebuilding).
+  const DocumentSource& requestedSource() const;
+  /// Each take marker's vertex with every requested edit.
+  std::vector<int> requestedMarkerVertices() const;
+  /// A rebuild for an edited map is running or queued.
+  bool rebuilding() const;
 
  private:
   void startLoad(const DocumentSource& source);
-  void adopt(std::unique_ptr<Document> doc);
+  void startRebuild(const DocumentSource& source);
+  void adopt(std::unique_ptr<Document> doc, bool rebuilt = false);
+  void applyStartupEdits();
+  void updateMapSlot(ViewSlot& slot);
+  void updateMapModel();
   void applySession(const Session& s, bool includeDocument);
   void updateSlot(ViewSlot& slot);
   void updateModels(double now);
@@ -166,6 +200,14 @@ class StudioApp : public ui::Actions {
   int hoverView_ = -1;
   float hoverX_ = 0, hoverY_ = 0;
   uint64_t inspectorKey_ = 0;
+  // Marker map editing.
+  std::vector<MapEdit> mapUndo_;
+  MapEdit mapShown_;                             ///< the correction drawn as old -> new (the last edit or undo)
+  std::optional<DocumentSource> rebuildQueued_;  ///< the latest edit while a rebuild runs: started when it ends
+  DocumentSource rebuildSource_;                 ///< what the running rebuild builds
+  bool rebuildRunning_ = false;
+  bool mapDirty_ = false;  ///< map edits not written to a map file
+  bool startupEditsDone_ = false;
 };
 
 }  // namespace blendmap::studio

@@ -151,6 +151,10 @@ int runStudioWindow(StudioOptions options, const WindowOptions& w) {
         ui.actions = &app;
         ui.numViews = app.numViews();
         ui.interactive = !headless;
+        if (headless && w.hoverX >= 0) app.hover(0, w.hoverX, w.hoverY);
+        if (headless && w.showWindow == "help") app.view().showHelp = true;
+        if (headless && w.showWindow == "browser" && browser.purpose == ui::BrowsePurpose::None && settledFrames == 0)
+          ui::openBrowser(browser, ui::BrowsePurpose::OpenTake, "");
         std::vector<render::ViewRect> rects = ui::drawStudioUi(ui, winW, winH);
         const float sx = winW > 0 ? static_cast<float>(fbW) / winW : 1.0f,
                     sy = winH > 0 ? static_cast<float>(fbH) / winH : 1.0f;

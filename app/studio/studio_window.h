@@ -16,6 +16,11 @@ struct WindowOptions {
   double timeoutSeconds = 600.0;   ///< give up on a screenshot or measurement after this long
   bool measure = false;            ///< measure frame rate, slider latency and whole-take re-solve time, print JSON
   std::string measureOut;          ///< also write the measurement JSON here
+  /// Headless only: the mouse hovers this pixel of the first viewport (from its top-left) every frame, so a
+  /// screenshot shows the inspector and its highlight as a user hovering there would see them (-1: no hover).
+  float hoverX = -1.0f, hoverY = -1.0f;
+  /// Headless only: open this window before the screenshot ("help", "browser"), to look at it.
+  std::string showWindow;
 };
 
 /// Exit codes of blendmap-studio.

@@ -181,6 +181,34 @@ TEST_F(StudioGui, CompareViewShowsFewerPoseSetColoursForBpThanForTheBaseline) {
   EXPECT_LT(views[0].find("legend")->size(), views[1].find("legend")->size());
 }
 
+TEST_F(StudioGui, MapModeHighlightsTheSelectedMarkerAndTheCorrection) {
+  // Re-map one marker of the embedded default (M036, beside the mouth) to a face vertex 1 cm away,
+  // select it, and look for the overlay's colours where the app says they project.
+  const Result r = shoot("map.png", "--frame 0 --unlit --hide errors,metrics --select-marker M036 --remap M036:1637");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Image img = loadPng(path("map.png"));
+  const auto info = sidecar(path("map.png"));
+  const auto* map = info.find("views")->asArray().at(0).find("map");
+  ASSERT_NE(map, nullptr) << "the sidecar describes the map overlay";
+  EXPECT_EQ(map->stringOr("selected", ""), "M036");
+  EXPECT_EQ(map->stringOr("edited", ""), "M036");
+  auto near = [&](const char* key, int r0, int g0, int b0, int radius) {
+    const auto* p = map->find(key);
+    if (!p) return false;
+    const int x = static_cast<int>(p->asArray()[0].asNumber()), y = static_cast<int>(p->asArray()[1].asNumber());
+    for (int dy = -radius; dy <= radius; ++dy)
+      for (int dx = -radius; dx <= radius; ++dx) {
+        if (x + dx < 0 || y + dy < 0 || x + dx >= img.w || y + dy >= img.h) continue;
+        const unsigned char* c = img.at(x + dx, y + dy);
+        if (std::abs(c[0] - r0) < 12 && std::abs(c[1] - g0) < 12 && std::abs(c[2] - b0) < 12) return true;
+      }
+    return false;
+  };
+  EXPECT_TRUE(near("selected_target", 255, 217, 26, 9)) << "a yellow halo around the selected marker";
+  EXPECT_TRUE(near("old_vertex", 255, 82, 46, 3)) << "a red disc on the old vertex";
+  EXPECT_TRUE(near("new_vertex", 51, 255, 89, 3)) << "a green disc on the new vertex";
+}
+
 TEST_F(StudioGui, NoDisplayGivesAClearMessageNotACrash) {
   const Result r =
       run(std::string("env -u DISPLAY -u WAYLAND_DISPLAY ") + BLENDMAP_STUDIO + " --screenshot " + path("none.png"));
