@@ -7,3 +7,7 @@ target_link_libraries(blendmap PRIVATE blendmap::core)
 if(BLENDMAP_BUILD_STUDIO)
   add_subdirectory(studio)
 endif()
+
+# Feasibility checks behind results/README.md (needs ../shared/data; not part of the tests).
+add_executable(blendmap-oracles ${CMAKE_CURRENT_SOURCE_DIR}/oracles/oracles_main.cpp)
+target_link_libraries(blendmap-oracles PRIVATE blendmap::core)
