@@ -44,8 +44,15 @@ struct LegendEntry {
   int label = -1;
   Rgb color{0.5f, 0.5f, 0.5f};
   std::string poseA, poseB;
-  double coverage = 0.0;  ///< fraction of the face's moving vertices whose owning feature uses this set
+  double coverage = 0.0;  ///< share of the visible face's area whose owning feature uses this set
   int features = 0;       ///< features using it
+};
+
+/// What the legend counts over.
+struct LegendScope {
+  bool inView = false;        ///< coverage is over the face vertices visible in the viewport (false: the whole face)
+  double visibleShare = 1.0;  ///< visible face area / whole face area
+  int setsOnFace = 0;         ///< distinct pose sets over the whole face, visible or not
 };
 
 /// Everything one solver's viewport shows beside the face.
@@ -53,7 +60,8 @@ struct SolverView {
   std::string name;  ///< "BP" or "independent"
   FrameMetrics frame;
   TakeMetricsModel take;
-  std::vector<LegendEntry> legend;  ///< sorted by coverage, largest first
+  std::vector<LegendEntry> legend;  ///< the sets in view, sorted by coverage, largest first
+  LegendScope legendScope;
 };
 
 /// A colour bar for continuous colourings.

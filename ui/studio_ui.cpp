@@ -175,14 +175,24 @@ void colorBarWidget(const ColorBar& bar, float width) {
 }
 
 void legendTable(const SolverView& sv, float height) {
-  ImGui::Text("%s: %d pose sets on the face", sv.name.c_str(), static_cast<int>(sv.legend.size()));
+  const int n = static_cast<int>(sv.legend.size());
+  const LegendScope& scope = sv.legendScope;
+  if (scope.inView) {
+    ImGui::Text("%s: %d pose set%s in view", sv.name.c_str(), n, n == 1 ? "" : "s");
+    ImGui::TextDisabled("%d on the face; %.0f%% of the face in view", scope.setsOnFace, 100.0 * scope.visibleShare);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The legend counts the face vertices this viewport shows (in the frustum, facing the camera,\n"
+                        "not hidden): \"view\" is each set's share of the visible face's area.");
+  } else {
+    ImGui::Text("%s: %d pose set%s on the face", sv.name.c_str(), n, n == 1 ? "" : "s");
+  }
   if (ImGui::BeginTable(("legend" + sv.name).c_str(), 3,
                         ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV,
                         ImVec2(0, height))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 18.0f);
     ImGui::TableSetupColumn("neutral + poses", ImGuiTableColumnFlags_WidthStretch);
-    ImGui::TableSetupColumn("face", ImGuiTableColumnFlags_WidthFixed, 44.0f);
+    ImGui::TableSetupColumn(sv.legendScope.inView ? "view" : "face", ImGuiTableColumnFlags_WidthFixed, 44.0f);
     ImGui::TableHeadersRow();
     for (size_t k = 0; k < sv.legend.size(); ++k) {
       const LegendEntry& e = sv.legend[k];
@@ -195,8 +205,9 @@ void legendTable(const SolverView& sv, float height) {
       ImGui::TableSetColumnIndex(1);
       ImGui::Text("%s + %s", e.poseA.c_str(), e.poseB.c_str());
       if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("%s + %s\n%d features, %.1f%% of the face", e.poseA.c_str(), e.poseB.c_str(), e.features,
-                          100.0 * e.coverage);
+        ImGui::SetTooltip("%s + %s\n%d feature%s, %.1f%% of the %s", e.poseA.c_str(), e.poseB.c_str(), e.features,
+                          e.features == 1 ? "" : "s", 100.0 * e.coverage,
+                          sv.legendScope.inView ? "visible face" : "face");
       ImGui::TableSetColumnIndex(2);
       ImGui::Text("%4.1f%%", 100.0 * e.coverage);
     }
@@ -934,8 +945,8 @@ std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, 
     if (m.colorBar.visible) ImGui::Separator();
     const bool two = ui.view->mode == ViewMode::Compare;
     const float avail = ImGui::GetContentRegionAvail().y;
-    const float h = two ? avail * 0.5f - ImGui::GetTextLineHeightWithSpacing() - 6
-                        : avail - ImGui::GetTextLineHeightWithSpacing() - 4;
+    const float header = 2.0f * ImGui::GetTextLineHeightWithSpacing();
+    const float h = two ? avail * 0.5f - header - 6 : avail - header - 4;
     if (ui.view->mode != ViewMode::Independent) legendTable(m.bp, h);
     if (ui.view->mode != ViewMode::Bp) legendTable(m.independent, h);
   }

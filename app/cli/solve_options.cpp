@@ -40,7 +40,7 @@ void declareSolveOptions(Args& a) {
       .option("displacement", "rig|take", "targets relative to the rig neutral (method.md) or to the take's neutral frame",
               "rig")
       .option("holdout", "K", "hide every K-th marker from the solve and report held-out marker RMS", "off")
-      .option("threads", "N", "threads for unary costs", "all cores")
+      .option("threads", "N", "threads for unary costs, and for BP on dense graphs", "all cores")
       .option("fps", "F", "frame rate when the take does not say", "60");
 }
 
@@ -92,6 +92,7 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   job.holdout = static_cast<int>(a.integer("holdout", 0, 0, 100000));
   if (job.holdout == 1) throw Error("--holdout 1 would hide every marker; use K >= 2 (5 hides every fifth)");
   job.setup.threads = static_cast<int>(a.integer("threads", 0, 0, 256));
+  job.params.bp.threads = job.setup.threads;  // 0: all cores on large (dense) graphs, one thread otherwise
   job.fps = a.number("fps", 60.0, 1e-3, 1e5);
 }
 

@@ -93,17 +93,30 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
 }
 
 std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
-                                           PoseSetPalette& palette) {
+                                           PoseSetPalette& palette, const std::vector<char>* visible,
+                                           ui::LegendScope* scope) {
   const core::LabelSet& labels = doc.labels();
+  const bool haveArea = doc.vertexArea.size() == doc.owner.size();
   std::unordered_map<int, ui::LegendEntry> entries;
+  std::vector<char> onFace(labels.size(), 0);
+  double shown = 0.0, whole = 0.0;
   for (int v : doc.faceVertices) {
     const int i = doc.owner[v];
     if (i < 0) continue;
-    entries[solution.weights.labels[i]].coverage += 1.0;
+    const double a = haveArea ? doc.vertexArea[v] : 1.0;
+    const int l = solution.weights.labels[i];
+    onFace[l] = 1;
+    whole += a;
+    if (visible && !(*visible)[v]) continue;
+    entries[l].coverage += a;
+    shown += a;
   }
-  for (int i = 0; i < doc.numFeatures(); ++i) entries[solution.weights.labels[i]].features += 1;
+  for (int i = 0; i < doc.numFeatures(); ++i) {
+    auto it = entries.find(solution.weights.labels[i]);
+    if (it != entries.end()) it->second.features += 1;
+  }
   std::vector<ui::LegendEntry> out;
-  const double total = std::max<size_t>(1, doc.faceVertices.size());
+  const double total = shown > 0.0 ? shown : 1.0;
   for (auto& [label, e] : entries) {
     e.label = label;
     e.coverage /= total;
@@ -117,6 +130,11 @@ std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::Fram
   for (auto& e : out) {
     const Eigen::Vector3f c = palette.color(e.label);
     e.color = {c.x(), c.y(), c.z()};
+  }
+  if (scope) {
+    scope->inView = visible != nullptr;
+    scope->visibleShare = whole > 0.0 ? shown / whole : 0.0;
+    scope->setsOnFace = static_cast<int>(std::count(onFace.begin(), onFace.end(), 1));
   }
   return out;
 }

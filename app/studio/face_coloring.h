@@ -3,8 +3,9 @@
 //
 // Every vertex is owned by the feature with the largest blending weight there (Document::owner); categorical
 // colourings (pose sets, label changes) colour a vertex by its owner, and only on the face (the rig's moving
-// vertices), the rest of the head staying skin grey. Legend coverage is the fraction of the face's vertices whose
-// owner uses the set.
+// vertices), the rest of the head staying skin grey. The legend lists the sets in view: coverage is the share of the
+// visible face's area (Document::vertexArea over the face vertices a viewport shows, visibility.h) whose owner uses
+// the set; without a visibility mask, of the whole face.
 
 #include <vector>
 
@@ -36,8 +37,10 @@ struct ColoringResult {
 /// Colours the face. Pose-set colours come from (and are added to) `palette`.
 ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, PoseSetPalette& palette);
 
-/// The pose sets over the face with their coverage, largest first; colours from `palette`.
+/// The pose sets over the visible face (`visible`: per vertex, may be null for the whole face) with their coverage,
+/// largest first; colours from `palette`. `scope` (may be null) receives what was counted over.
 std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
-                                           PoseSetPalette& palette);
+                                           PoseSetPalette& palette, const std::vector<char>* visible = nullptr,
+                                           ui::LegendScope* scope = nullptr);
 
 }  // namespace blendmap::studio

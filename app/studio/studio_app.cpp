@@ -1,6 +1,7 @@
 #include "app/studio/studio_app.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -10,6 +11,7 @@
 #include "app/studio/face_coloring.h"
 #include "app/studio/inspector.h"
 #include "app/studio/picking.h"
+#include "app/studio/visibility.h"
 #include "core/metrics/metrics.h"
 #include "core/take/marker_map_edit.h"
 #include "core/util/error.h"
@@ -315,13 +317,13 @@ void StudioApp::updateSlot(ViewSlot& slot) {
       slot.mesh.setColors(c.colors);
       slot.bar = c.bar;
       slot.categorical = c.categorical;
-      sv.legend = poseSetLegend(*doc_, slot.current.solution, palette_);
     } else {
       slot.mesh.setColors(render::Points3f::Constant(doc_->rig.numVertices(), 3, 0.7f));
       slot.bar = ui::ColorBar{};
       slot.categorical = false;
       sv.legend.clear();
     }
+    slot.builtLegendKey = 0;
     const int np = static_cast<int>(slot.targets.positions.rows());
     for (int k = 0; k < np; ++k) {
       const float e = (slot.errors.positions.row(2 * k + 1) - slot.errors.positions.row(2 * k)).norm();
@@ -669,6 +671,7 @@ void StudioApp::refreshViews() {
   }
   for (int i = 0; i < numViews(); ++i) {
     updateSlot(slots_[i]);
+    updateLegend(i);
     updateMapSlot(slots_[i]);
   }
   model_.colorBar = slots_[0].bar;
@@ -767,6 +770,8 @@ core::Json StudioApp::describeViews() const {
     }
     v.set("legend", legend);
     v.set("pose_sets", static_cast<int>(sv.legend.size()));
+    v.set("pose_sets_on_face", sv.legendScope.setsOnFace);
+    v.set("visible_face_share", sv.legendScope.visibleShare);
     v.set("frame_flips", sv.frame.flips);
     v.set("frame_marker_rms", sv.frame.markerRms);
     v.set("take_label_flips", sv.take.labelFlips);
@@ -1034,6 +1039,30 @@ void StudioApp::answerQuit(bool save, bool quit) {
 
 void StudioApp::dismissError() {
   model_.errorMessage.clear();
+}
+
+void StudioApp::updateLegend(int view) {
+  ViewSlot& slot = slots_[view];
+  ui::SolverView& sv = slot.baseline ? model_.independent : model_.bp;
+  if (!doc_ || !slot.hasSolution) {
+    sv.legend.clear();
+    sv.legendScope = ui::LegendScope{};
+    return;
+  }
+  const render::ViewRect rect =
+      view < static_cast<int>(rects_.size()) ? rects_[view] : render::ViewRect{0, 0, 800, 600};
+  uint64_t key = mix(mix(slot.builtRevision + 1, static_cast<uint64_t>(slot.builtFrame + 1)),
+                     mix(reinterpret_cast<uintptr_t>(doc_.get()), slot.builtColoring));
+  key = mix(key, mix(static_cast<uint64_t>(rect.width) * 65536u + static_cast<uint64_t>(rect.height),
+                     std::hash<float>()(camera_.yaw + 3 * camera_.pitch + 7 * camera_.distance + camera_.fovY)));
+  key = mix(key, std::hash<float>()(camera_.target.x() + 3 * camera_.target.y() + 7 * camera_.target.z()));
+  if (key == slot.builtLegendKey) return;
+  slot.builtLegendKey = key;
+  const auto t0 = std::chrono::steady_clock::now();
+  slot.visible = visibleVertices(slot.mesh.positions, slot.mesh.normals, doc_->triangles, camera_, rect.width,
+                                 rect.height, &doc_->isFace);
+  slot.visibilityMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  sv.legend = poseSetLegend(*doc_, slot.current.solution, palette_, &slot.visible, &sv.legendScope);
 }
 
 // --- Marker map editing ---------------------------------------------------------------------------------------
@@ -1319,6 +1348,10 @@ void StudioApp::updateMapModel() {
     const int snv = static_cast<int>(s.mesh.positions.rows());
     for (int m = 0; m < nm; ++m) {
       const int v = mm.vertices[m];
+      const int shownVertex = doc_->markerVertices[m];
+      if (shownVertex >= 0 && shownVertex < static_cast<int>(s.visible.size()) && !s.visible[shownVertex] &&
+          m != me.marker)
+        continue;  // behind the head: its name would only clutter the view
       Eigen::Vector3f p;
       if (m < s.markerPositions.rows() && std::isfinite(s.markerPositions(m, 0)))
         p = s.markerPositions.row(m).transpose();

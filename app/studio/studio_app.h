@@ -67,6 +67,10 @@ struct ViewSlot {
   ui::ColorBar bar;
   bool categorical = false;
   // Map mode overlay: the selected marker and the last correction (old vertex -> new vertex).
+  // The legend counts over the face vertices visible in this viewport (visibility.h).
+  std::vector<char> visible;  ///< per vertex, as last computed
+  uint64_t builtLegendKey = 0;
+  double visibilityMs = 0.0;  ///< what the last visibility pass took
   render::PointLayer mapHalo;    ///< a large yellow disc under the selected marker
   render::PointLayer mapPoints;  ///< old vertex (red), new vertex (green), the selected marker's vertex (cyan)
   render::LineLayer mapLines;
@@ -162,6 +166,7 @@ class StudioApp : public ui::Actions {
   void adopt(std::unique_ptr<Document> doc, bool rebuilt = false);
   void applyStartupEdits();
   void updateMapSlot(ViewSlot& slot);
+  void updateLegend(int view);
   void updateMapModel();
   void applySession(const Session& s, bool includeDocument);
   void updateSlot(ViewSlot& slot);

@@ -73,6 +73,7 @@ Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> marker
   setBlender_ = std::make_unique<PoseSetBlender>(rig, topology_, *blender_, featureVertices_, setup.poseBlend);
   refit_ = std::make_unique<BlendRefit>(rig, *setBlender_, graph_, featureVertices_, costs_->sigma2());
   cache_.resize(take.numFrames());
+  lruAt_.resize(take.numFrames());
 }
 
 Eigen::MatrixXd Retargeter::featureDisplacements(int frame) const {
@@ -89,39 +90,70 @@ Eigen::MatrixXd Retargeter::targetPositions(int frame) const {
   return out;
 }
 
+int Retargeter::threadCount() const {
+  const int t = setup_.threads > 0 ? setup_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(t, 1, 64);
+}
+
 std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame) {
+  // One frame of a large feature set is worth splitting over features (precompute splits over frames instead).
+  return frameCosts(frame, numFeatures() >= 2000 ? threadCount() : 1);
+}
+
+std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads) {
   {
     std::lock_guard<std::mutex> lock(cacheMutex_);
-    if (cache_[frame]) return cache_[frame];
+    if (cache_[frame]) {
+      lru_.splice(lru_.begin(), lru_, lruAt_[frame]);
+      return cache_[frame];
+    }
+    if (oversizedFrame_ == frame) return oversized_;
   }
   auto t0 = Clock::now();
   auto costs = std::make_shared<FrameCosts>();
   costs->projection = costs_->project(featureDisplacements(frame));
   costs->unary.resize(static_cast<size_t>(numFeatures()) * labels().size());
-  costs_->unary(costs->projection, costs->unary.data());
+  costs_->unary(costs->projection, costs->unary.data(), threads);
   const double ms = msSince(t0);
   std::lock_guard<std::mutex> lock(cacheMutex_);
   unaryMs_ += ms;
   ++unaryFrames_;
-  if (cache_[frame]) return cache_[frame];  // another thread won the race; keep one copy
+  if (cache_[frame]) {  // another thread won the race; keep one copy
+    lru_.splice(lru_.begin(), lru_, lruAt_[frame]);
+    return cache_[frame];
+  }
   const size_t bytes = costs->bytes();
-  while (cachedBytes_ + bytes > setup_.unaryCacheBytes && !cacheOrder_.empty()) {
-    const int old = cacheOrder_.front();
-    cacheOrder_.erase(cacheOrder_.begin());
-    if (cache_[old]) {
-      cachedBytes_ -= cache_[old]->bytes();
-      cache_[old].reset();
-    }
+  if (bytes > setup_.unaryCacheBytes) {
+    oversized_ = costs;
+    oversizedFrame_ = frame;
+    return costs;
+  }
+  while (cachedBytes_ + bytes > setup_.unaryCacheBytes && !lru_.empty()) {
+    const int old = lru_.back();
+    lru_.pop_back();
+    cachedBytes_ -= cache_[old]->bytes();
+    cache_[old].reset();
+    ++evictions_;
   }
   cache_[frame] = costs;
-  cacheOrder_.push_back(frame);
+  lru_.push_front(frame);
+  lruAt_[frame] = lru_.begin();
   cachedBytes_ += bytes;
   return costs;
 }
 
+bool Retargeter::isCached(int frame) const {
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  return static_cast<bool>(cache_[frame]);
+}
+
+long Retargeter::cacheEvictions() const {
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  return evictions_;
+}
+
 void Retargeter::precompute(SolveVisitor* visitor) {
-  int threads = setup_.threads > 0 ? setup_.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, 64);
+  const int threads = threadCount();
   std::atomic<int> next{0}, done{0};
   std::atomic<bool> cancelled{false}, full{false};
   const int nf = numFrames();
@@ -129,7 +161,7 @@ void Retargeter::precompute(SolveVisitor* visitor) {
     while (!cancelled && !full) {
       const int f = next++;
       if (f >= nf) return;
-      const size_t bytes = frameCosts(f)->bytes();
+      const size_t bytes = frameCosts(f, 1)->bytes();
       // Past the cap, computing more would only evict what we just computed.
       if (cachedBytes() + bytes > setup_.unaryCacheBytes) full = true;
       const int d = ++done;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <list>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -49,9 +50,13 @@ struct RetargetSetup {
   PoseSetBlendOptions poseBlend;  ///< variants of the blend (per-pose normalisation, consensus off the surface)
   /// Take markers that are not features (held out for validation); they are still aligned and measured.
   std::vector<int> excludedMarkers;
-  /// Upper bound on memory for cached unary costs; older frames are evicted and recomputed when needed.
+  /// Upper bound on memory for cached unary costs (FrameCosts::bytes per frame: ICT-FaceKit with 100 markers 0.66 MB,
+  /// dense 9,409 features 68 MB). Past it the least recently used frames are evicted (and recomputed when needed);
+  /// a frame larger than the cap is not cached (only the last such frame is kept, so a solve does not compute it
+  /// twice).
   size_t unaryCacheBytes = size_t(2) << 30;
-  /// Threads for `precompute` (0 = hardware concurrency).
+  /// Threads for `precompute` (over frames) and for one frame's unary costs on large feature sets (0 = hardware
+  /// concurrency).
   int threads = 0;
 };
 
@@ -128,8 +133,13 @@ class Retargeter {
   /// Target marker positions in rig space, P0(v) + r, for all take markers (#M by 3, NaN = missing).
   Eigen::MatrixXd targetPositions(int frame) const;
 
-  /// The frame's projection and unary costs, computed on first use. Thread-safe.
+  /// The frame's projection and unary costs, computed on first use (over `setup.threads` threads when there are
+  /// 2,000 features or more) and cached; a cached frame becomes the most recently used. Thread-safe.
   std::shared_ptr<const FrameCosts> frameCosts(int frame);
+  /// Whether a frame's costs are in the cache now.
+  bool isCached(int frame) const;
+  /// Frames evicted from the cache so far.
+  long cacheEvictions() const;
   /// Computes every frame's costs on `setup.threads` threads (until the cache cap). Throws Cancelled via visitor.
   void precompute(SolveVisitor* visitor = nullptr);
   /// Total milliseconds spent computing unaries so far, and how many frames that covered.
@@ -181,9 +191,15 @@ class Retargeter {
   std::unique_ptr<PoseSetBlender> setBlender_;
   std::unique_ptr<BlendRefit> refit_;
 
+  std::shared_ptr<const FrameCosts> frameCosts(int frame, int threads);
+  int threadCount() const;
   mutable std::mutex cacheMutex_;
   std::vector<std::shared_ptr<const FrameCosts>> cache_;
-  std::vector<int> cacheOrder_;  ///< frames in insertion order, for eviction
+  std::list<int> lru_;                           ///< cached frames, most recently used first
+  std::vector<std::list<int>::iterator> lruAt_;  ///< per frame: its place in lru_ (valid while cached)
+  std::shared_ptr<const FrameCosts> oversized_;  ///< the last frame too large for the cap, and its index
+  int oversizedFrame_ = -1;
+  long evictions_ = 0;
   size_t cachedBytes_ = 0;
   double unaryMs_ = 0.0;
   int unaryFrames_ = 0;

@@ -24,6 +24,9 @@
 
 namespace blendmap::core {
 
+/// BpOptions::threads = 0 uses every core from this many features on (dense mode), one thread below.
+constexpr int kAutoThreadFeatures = 2000;
+
 struct BpOptions {
   /// Cap on forward+backward sweeps per frame.
   int maxSweeps = 6;
@@ -38,11 +41,12 @@ struct BpOptions {
   /// Use the vectorised kernels (simd/kernels.h) for beliefs, messages, the temporal term and the argmin; off: the
   /// scalar loops they reproduce bitwise (the test oracle). Damped messages always take the scalar path.
   bool simd = true;
-  /// Threads for the sweeps (1: the calling thread only). The schedule does not depend on it: a forward sweep updates
-  /// a feature after its lower-numbered neighbours, so features are grouped in dependency levels of the index order
-  /// (no two of a level are neighbours) and each level is shared among the threads; results are bitwise those of one
-  /// thread. Pays on large graphs (dense mode); on ~100 features the per-level synchronisation costs more than it
-  /// saves.
+  /// Threads for the sweeps (1: the calling thread only; 0: all cores on graphs of at least kAutoThreadFeatures
+  /// features, else 1). The schedule does not depend on it: a forward sweep updates a feature after its
+  /// lower-numbered neighbours (backward: higher), so threads take features in a dataflow order that respects exactly
+  /// those dependencies (two features in flight are never neighbours) and every message sees the inputs it sees in
+  /// the serial sweep; results are bitwise those of one thread. Pays on large graphs (dense mode); on ~100 features
+  /// the synchronisation costs more than it saves.
   int threads = 1;
   /// Skip a message none of whose inputs (theta, k_s, the messages into its sender) changed since it was last sent:
   /// it would come out bitwise the same, with a change of 0, so labels, energies and sweep counts are unaffected.

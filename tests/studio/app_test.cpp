@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <thread>
 
@@ -205,4 +206,50 @@ TEST(StudioApp, ExportWritesWhatTheCliWrites) {
   for (const char* f : {"labels.csv", "curves.csv", "mesh.pc2", "report.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_TRUE(app.model().errorMessage.empty()) << app.model().errorMessage;
   EXPECT_NE(app.model().statusLine.find("exported"), std::string::npos);
+}
+
+TEST(StudioApp, LegendCountsWhatTheViewportShows) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path));
+  app.setViewRects({{0, 0, 800, 600}});
+  app.setFrame(400);
+  app.update(0.0);
+  const studio::Document& d = *app.document();
+  // The legend's sets and shares are exactly those of the face vertices the viewport shows, by area.
+  auto check = [&](const char* what) {
+    const std::vector<char>& vis = app.slot(0).visible;
+    ASSERT_EQ(vis.size(), static_cast<size_t>(d.rig.numVertices())) << what;
+    const core::FrameSolution& sol = app.slot(0).current.solution;
+    std::map<int, double> area;
+    double total = 0;
+    for (int v : d.faceVertices)
+      if (vis[v] && d.owner[v] >= 0) area[sol.weights.labels[d.owner[v]]] += d.vertexArea[v], total += d.vertexArea[v];
+    const auto& legend = app.model().bp.legend;
+    ASSERT_EQ(legend.size(), area.size()) << what;
+    double sum = 0;
+    for (const auto& e : legend) {
+      ASSERT_TRUE(area.count(e.label)) << what;
+      EXPECT_NEAR(e.coverage, area[e.label] / total, 1e-9) << what;
+      sum += e.coverage;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-9) << what;
+    EXPECT_TRUE(app.model().bp.legendScope.inView);
+    EXPECT_GE(app.model().bp.legendScope.setsOnFace, static_cast<int>(legend.size()));
+  };
+  check("front");
+  const double frontShare = app.model().bp.legendScope.visibleShare;
+  EXPECT_GT(frontShare, 0.2);
+  EXPECT_LT(frontShare, 0.95) << "the sides and the far side of the face are not in view from the front";
+  // From the character's left only that side shows: fewer of the face's vertices, and the legend follows.
+  app.cameraPreset(true);
+  app.update(0.1);
+  check("side");
+  EXPECT_LT(app.model().bp.legendScope.visibleShare, frontShare);
+  // Zoomed in on a small part of the face, the legend covers that part only.
+  app.cameraPreset(false);
+  app.camera().zoom(12);
+  app.update(0.2);
+  check("zoomed");
+  EXPECT_LT(app.model().bp.legendScope.visibleShare, 0.5 * frontShare);
+  EXPECT_LT(app.slot(0).visibilityMs, 250.0);
 }
