@@ -111,6 +111,15 @@ std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads)
   }
   auto t0 = Clock::now();
   auto costs = std::make_shared<FrameCosts>();
+  {
+    // Reuse an evicted frame's buffer: a fresh 60 MB allocation per dense frame costs more in page faults and
+    // zeroing than computing the costs (measured: 200 against 26 ms per frame on ICT-FaceKit's 9,409 features).
+    std::lock_guard<std::mutex> lock(cacheMutex_);
+    if (!spareUnary_.empty()) {
+      costs->unary = std::move(spareUnary_.back());
+      spareUnary_.pop_back();
+    }
+  }
   costs->projection = costs_->project(featureDisplacements(frame));
   costs->unary.resize(static_cast<size_t>(numFeatures()) * labels().size());
   costs_->unary(costs->projection, costs->unary.data(), threads);
@@ -124,6 +133,7 @@ std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads)
   }
   const size_t bytes = costs->bytes();
   if (bytes > setup_.unaryCacheBytes) {
+    recycle(oversized_);
     oversized_ = costs;
     oversizedFrame_ = frame;
     return costs;
@@ -132,7 +142,7 @@ std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads)
     const int old = lru_.back();
     lru_.pop_back();
     cachedBytes_ -= cache_[old]->bytes();
-    cache_[old].reset();
+    recycle(cache_[old]);
     ++evictions_;
   }
   cache_[frame] = costs;
@@ -140,6 +150,14 @@ std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads)
   lruAt_[frame] = lru_.begin();
   cachedBytes_ += bytes;
   return costs;
+}
+
+void Retargeter::recycle(std::shared_ptr<const FrameCosts>& costs) {
+  // Only a buffer nobody else holds: copies are handed out under cacheMutex_ (held here), so a count of one cannot
+  // grow behind our back.
+  if (costs && costs.use_count() == 1 && spareUnary_.size() < 2)
+    spareUnary_.push_back(std::move(const_cast<FrameCosts&>(*costs).unary));
+  costs.reset();
 }
 
 bool Retargeter::isCached(int frame) const {

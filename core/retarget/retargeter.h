@@ -199,6 +199,8 @@ class Retargeter {
   std::vector<std::list<int>::iterator> lruAt_;  ///< per frame: its place in lru_ (valid while cached)
   std::shared_ptr<const FrameCosts> oversized_;  ///< the last frame too large for the cap, and its index
   int oversizedFrame_ = -1;
+  std::vector<std::vector<float>> spareUnary_;  ///< unary buffers of evicted frames, reused by the next frames
+  void recycle(std::shared_ptr<const FrameCosts>& costs);  ///< drops a cache entry, keeping its buffer if unshared
   long evictions_ = 0;
   size_t cachedBytes_ = 0;
   double unaryMs_ = 0.0;
