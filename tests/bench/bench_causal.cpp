@@ -42,21 +42,23 @@ CausalResult& fastResult() {
 
 // Causal BP over the take on one thread: per frame the projection and unary costs of all features (computed fresh,
 // into one reused buffer) and a BP solve warm-started from the previous frame.
-void BM_CausalFast(benchmark::State& state) {
+// `bpThreads` and `warm` are the variants that show what threads and warm starts are worth on this graph.
+void causalFast(benchmark::State& state, int bpThreads, bool warm, CausalResult& out) {
   core::Retargeter& r = *benchData().retargeter100;
   const core::PatchCostModel& model = r.costs();
-  const core::SolveParams params = paperParams();
+  core::SolveParams params = paperParams();
+  params.bp.threads = bpThreads;
   const int nf = benchFrames(), F = r.numFeatures(), L = r.labels().size();
   const auto& disp = displacements();
   std::vector<float> unary(static_cast<size_t>(F) * L);
   BpSolver bp(r.labels(), r.graph(), params.bp);
-  CausalResult& out = fastResult();
   out.labels.assign(nf, {});
   int sweeps = 0;
   for (auto _ : state) {
     bp.resetMessages();
     sweeps = 0;
     for (int f = 0; f < nf; ++f) {
+      if (!warm) bp.resetMessages();
       const FrameProjection pr = model.project(disp[f]);
       model.unary(pr, unary.data());
       sweeps +=
@@ -79,6 +81,23 @@ void BM_CausalFast(benchmark::State& state) {
   state.counters["frames_per_s"] = benchmark::Counter(nf, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["mean_sweeps"] = out.sweeps;
   state.SetLabel(core::simd::kernels().name);
+}
+
+void BM_CausalFast(benchmark::State& state) { causalFast(state, 1, true, fastResult()); }
+
+// Variants: two threads for the sweeps (bitwise the same labels), and messages reset every frame (no warm start).
+void BM_CausalFastTwoThreads(benchmark::State& state) {
+  CausalResult out;
+  causalFast(state, 2, true, out);
+  results().note("two_threads_same_labels", out.labels == fastResult().labels ? 1.0 : 0.0);
+}
+void BM_CausalFastColdStart(benchmark::State& state) {
+  CausalResult out;
+  causalFast(state, 1, false, out);
+  double e = 0.0, eWarm = 0.0;
+  for (size_t f = 0; f < out.energy.size() && f < fastResult().energy.size(); ++f)
+    e += out.energy[f], eWarm += fastResult().energy[f];
+  results().note("cold_start_energy_over_warm", eWarm > 0.0 ? e / eWarm : 0.0);
 }
 
 // The same take through the plain double-precision reference (reference_solver.h).
@@ -196,6 +215,7 @@ void BM_UnaryFrame(benchmark::State& state) {
     model.unary(pr, unary.data());
     benchmark::DoNotOptimize(unary.data());
   }
+  results().note("bytes_per_cached_frame_100_markers", static_cast<double>(r.frameCosts(f)->bytes()));
 }
 void BM_UnaryKernelOnly(benchmark::State& state) {
   core::Retargeter& r = *benchData().retargeter100;
@@ -209,6 +229,8 @@ void BM_UnaryKernelOnly(benchmark::State& state) {
 }
 
 BENCHMARK(BM_CausalFast)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_CausalFastTwoThreads)->Unit(benchmark::kMillisecond)->Repetitions(3);
+BENCHMARK(BM_CausalFastColdStart)->Unit(benchmark::kMillisecond)->Repetitions(3);
 BENCHMARK(BM_CausalReferenceDouble)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 BENCHMARK(BM_ResolveAfterKsChange)->Unit(benchmark::kMillisecond)->Repetitions(5);
 BENCHMARK(BM_ResolveAfterKtChange)->Unit(benchmark::kMillisecond)->Repetitions(5);

@@ -127,6 +127,15 @@ void printSummary(const std::string& loadBefore) {
                   fastCpu / refCpu);
     }
   }
+  for (const auto& [name, what] : {std::pair<const char*, const char*>{"BM_CausalFastTwoThreads",
+                                                                       "causal BP + unary, BP sweeps on 2 threads"},
+                                    {"BM_CausalFastColdStart", "causal BP + unary, 1 thread, no warm start"}})
+    if (R.has(name) && R.has("BM_CausalFast")) {
+      line((std::string(what) + ": per frame").c_str(), name, R.medianCounter(name, "frames"), "ms");
+      std::printf("  %-58s %10.2fx wall  mean sweeps %.2f (warm, 1 thread: %.2f)\n", "  time / fast (1 thread, warm)",
+                  R.medianRealMs(name) / R.medianRealMs("BM_CausalFast"), R.medianCounter(name, "mean_sweeps"),
+                  R.medianCounter("BM_CausalFast", "mean_sweeps"));
+    }
   line("re-solve one frame after a k_s change (cached, warm)", "BM_ResolveAfterKsChange", 1.0, "ms");
   line("re-solve one frame after a k_t change (cached, warm)", "BM_ResolveAfterKtChange", 1.0, "ms");
   line("one BP iteration, fast message (kernels, skip unchanged)", "BM_BpIterationFast", 1.0, "ms");
@@ -145,7 +154,9 @@ void printSummary(const std::string& loadBefore) {
   if (R.has("BM_DenseFrame")) {
     const double frames = R.medianCounter("BM_DenseFrame", "frames");
     line("dense (9,409 features, mesh edges), 2 threads: per frame", "BM_DenseFrame", frames * 1000.0, "s ");
-    std::printf("  %-58s %10.3f s  (target <= 0.5)\n", "  of which unary costs (wall)",
+    std::printf("  %-58s %10.3f s  (target <= 0.5)\n", "  = wall seconds per frame",
+                R.medianRealMs("BM_DenseFrame") / (frames * 1000.0));
+    std::printf("  %-58s %10.3f s\n", "  of which unary costs (wall)",
                 R.medianCounter("BM_DenseFrame", "unary_s_per_frame"));
     std::printf("  %-58s %10.3f s\n", "  of which BP (wall)", R.medianCounter("BM_DenseFrame", "bp_s_per_frame"));
   }
