@@ -181,8 +181,9 @@ void legendTable(const SolverView& sv, float height) {
     ImGui::Text("%s: %d pose set%s in view", sv.name.c_str(), n, n == 1 ? "" : "s");
     ImGui::TextDisabled("%d on the face; %.0f%% of the face in view", scope.setsOnFace, 100.0 * scope.visibleShare);
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("The legend counts the face vertices this viewport shows (in the frustum, facing the camera,\n"
-                        "not hidden): \"view\" is each set's share of the visible face's area.");
+      ImGui::SetTooltip(
+          "The legend counts the face vertices this viewport shows (in the frustum, facing the camera,\n"
+          "not hidden): \"view\" is each set's share of the visible face's area.");
   } else {
     ImGui::Text("%s: %d pose set%s on the face", sv.name.c_str(), n, n == 1 ? "" : "s");
   }

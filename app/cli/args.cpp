@@ -63,8 +63,10 @@ std::string Args::help() const {
   std::string out = "usage: " + synopsis_ + "\n\n" + description_ + "\n\noptions:\n";
   for (const auto& o : options_) {
     std::string left = "  --" + o.name + (o.value.empty() ? "" : " " + o.value);
-    if (left.size() < 28) left.append(28 - left.size(), ' ');
-    else left += "\n" + std::string(28, ' ');
+    if (left.size() < 28)
+      left.append(28 - left.size(), ' ');
+    else
+      left += "\n" + std::string(28, ' ');
     out += left + o.help;
     if (!o.defaultText.empty()) out += " [" + o.defaultText + "]";
     out += "\n";

@@ -56,7 +56,8 @@ int runDemo(int argc, char** argv) {
     core::OutputStaging stage((fs::path(out) / "take").string());
     stage.write("markers.csv", core::takeCsvText(scene.take));
     stage.write("map.csv", core::markerMapCsvText(scene.map));
-    stage.write("truth_curves.csv", core::curvesCsvText(scene.rig.poseNames, scene.take.frameNumbers, scene.truthCurves));
+    stage.write("truth_curves.csv",
+                core::curvesCsvText(scene.rig.poseNames, scene.take.frameNumbers, scene.truthCurves));
     stage.write("truth.pc2", [&](std::ostream& os) {
       core::Pc2Header h;
       h.points = scene.rig.numVertices();

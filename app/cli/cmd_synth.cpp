@@ -14,11 +14,12 @@
 namespace blendmap::app {
 
 int runSynth(int argc, char** argv) {
-  Args a("synth",
-         "blendmap synth --rig <rig> --curves <livelink.csv> --out <dir> [--markers N | --dense] [--noise S]\n"
-         "                      [--head-motion] [--occlusion P] [--unit-scale U] [--seed K]",
-         "Drives a rig with a Live Link Face CSV and observes it through virtual markers: writes markers.csv, map.csv,\n"
-         "truth.pc2 and truth_curves.csv, a take with ground truth for `blendmap retarget --truth`.");
+  Args a(
+      "synth",
+      "blendmap synth --rig <rig> --curves <livelink.csv> --out <dir> [--markers N | --dense] [--noise S]\n"
+      "                      [--head-motion] [--occlusion P] [--unit-scale U] [--seed K]",
+      "Drives a rig with a Live Link Face CSV and observes it through virtual markers: writes markers.csv, map.csv,\n"
+      "truth.pc2 and truth_curves.csv, a take with ground truth for `blendmap retarget --truth`.");
   a.option("rig", "PATH", "rig folder or rig.json")
       .option("curves", "PATH", "Live Link Face CSV (ARKit curves)")
       .option("out", "DIR", "output folder")

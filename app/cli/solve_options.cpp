@@ -30,15 +30,17 @@ void declareSolveOptions(Args& a) {
       .option("graph", "geodesic|knn|mesh", "feature graph: geodesic Voronoi, k nearest, or mesh edges", "geodesic")
       .option("k", "N", "neighbours per feature for --graph knn", "6")
       .option("dense", "", "dense mode: every take marker is a vertex v<i>; mesh-edge graph; own-vertex blending")
-      .option("blend", "partition|per-pose", "partition: method.md's blend; per-pose: each pose averaged over the "
-              "features whose set holds it", "partition")
+      .option("blend", "partition|per-pose",
+              "partition: method.md's blend; per-pose: each pose averaged over the "
+              "features whose set holds it",
+              "partition")
       .option("consensus", "", "vertices on mesh parts without markers (teeth, eyes) take per-pose consensus weights")
       .option("blend-radius", "R", "blending Gaussian sigma, in units of the median marker spacing", "1")
       .option("neutral-frame", "N", "frame number of the neutral frame used for alignment", "first frame")
       .option("stable", "M1,M2,...", "markers used to remove head motion", "the markers poses move least")
       .option("no-stabilize", "", "do not remove head motion")
-      .option("displacement", "rig|take", "targets relative to the rig neutral (method.md) or to the take's neutral frame",
-              "rig")
+      .option("displacement", "rig|take",
+              "targets relative to the rig neutral (method.md) or to the take's neutral frame", "rig")
       .option("holdout", "K", "hide every K-th marker from the solve and report held-out marker RMS", "off")
       .option("threads", "N", "threads for unary costs, and for BP on dense graphs", "all cores")
       .option("fps", "F", "frame rate when the take does not say", "60");
@@ -66,17 +68,23 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
     job.params.sets.domain = sw == "simplex" ? core::WeightDomain::Simplex : core::WeightDomain::Box;
   }
   const std::string w = a.str("weights", "simplex");
-  if (w == "simplex") job.setup.cost.domain = core::WeightDomain::Simplex;
-  else if (w == "box") job.setup.cost.domain = core::WeightDomain::Box;
-  else throw Error("--weights must be simplex or box (got '" + w + "')");
+  if (w == "simplex")
+    job.setup.cost.domain = core::WeightDomain::Simplex;
+  else if (w == "box")
+    job.setup.cost.domain = core::WeightDomain::Box;
+  else
+    throw Error("--weights must be simplex or box (got '" + w + "')");
   job.setup.cost.normalise = !a.has("raw-costs");
   job.setup.graph.kind = core::parseGraphKind(a.str("graph", a.has("dense") ? "mesh" : "geodesic"));
   job.setup.graph.k = static_cast<int>(a.integer("k", 6, 1, 64));
   job.setup.blend.ownVertex = a.has("dense");
   const std::string bm = a.str("blend", "partition");
-  if (bm == "partition") job.setup.poseBlend.mode = core::SetBlendMode::Partition;
-  else if (bm == "per-pose") job.setup.poseBlend.mode = core::SetBlendMode::PerPose;
-  else throw Error("--blend must be partition or per-pose (got '" + bm + "')");
+  if (bm == "partition")
+    job.setup.poseBlend.mode = core::SetBlendMode::Partition;
+  else if (bm == "per-pose")
+    job.setup.poseBlend.mode = core::SetBlendMode::PerPose;
+  else
+    throw Error("--blend must be partition or per-pose (got '" + bm + "')");
   job.setup.poseBlend.consensusOffSurface = a.has("consensus");
   job.setup.blend.radius = a.number("blend-radius", 1.0, 1e-3, 1e3);
   job.setup.alignment.neutralFrame = static_cast<int>(a.integer("neutral-frame", -1, -1, 1000000000));
@@ -86,9 +94,12 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
   }
   job.setup.alignment.stabilize = !a.has("no-stabilize");
   const std::string d = a.str("displacement", "rig");
-  if (d == "rig") job.setup.alignment.reference = core::DisplacementReference::RigNeutral;
-  else if (d == "take") job.setup.alignment.reference = core::DisplacementReference::NeutralFrame;
-  else throw Error("--displacement must be rig or take (got '" + d + "')");
+  if (d == "rig")
+    job.setup.alignment.reference = core::DisplacementReference::RigNeutral;
+  else if (d == "take")
+    job.setup.alignment.reference = core::DisplacementReference::NeutralFrame;
+  else
+    throw Error("--displacement must be rig or take (got '" + d + "')");
   job.holdout = static_cast<int>(a.integer("holdout", 0, 0, 100000));
   if (job.holdout == 1) throw Error("--holdout 1 would hide every marker; use K >= 2 (5 hides every fifth)");
   job.setup.threads = static_cast<int>(a.integer("threads", 0, 0, 256));

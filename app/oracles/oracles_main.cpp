@@ -9,8 +9,8 @@
 // Usage: blendmap-oracles [<shared data folder>]   (default ../shared/data)
 
 #include <algorithm>
-#include <functional>
 #include <cstdio>
+#include <functional>
 #include <numeric>
 #include <set>
 #include <string>
@@ -142,10 +142,11 @@ int main(int argc, char** argv) try {
         poses += static_cast<double>(used.size());
       }
       const double ratio = denseRatio(rig, r, s, [&](int f, Eigen::MatrixXd& m) { blender.blend(sets[f], m); });
-      std::printf("masked global, %s blend, %d poses per feature: dense/do-nothing %.3f (%.2fx global), %.1f active "
-                  "poses/frame, %.3f flips\n",
-                  mode == SetBlendMode::PerPose ? "per-pose " : "partition", k, ratio, ratio / reference, poses / nf,
-                  static_cast<double>(flips) / (static_cast<double>(F) * (nf - 1)));
+      std::printf(
+          "masked global, %s blend, %d poses per feature: dense/do-nothing %.3f (%.2fx global), %.1f active "
+          "poses/frame, %.3f flips\n",
+          mode == SetBlendMode::PerPose ? "per-pose " : "partition", k, ratio, ratio / reference, poses / nf,
+          static_cast<double>(flips) / (static_cast<double>(F) * (nf - 1)));
     }
   return 0;
 } catch (const std::exception& e) {

@@ -70,7 +70,7 @@ struct ViewSlot {
   // The legend counts over the face vertices visible in this viewport (visibility.h).
   std::vector<char> visible;  ///< per vertex, as last computed
   uint64_t builtLegendKey = 0;
-  double visibilityMs = 0.0;  ///< what the last visibility pass took
+  double visibilityMs = 0.0;     ///< what the last visibility pass took
   render::PointLayer mapHalo;    ///< a large yellow disc under the selected marker
   render::PointLayer mapPoints;  ///< old vertex (red), new vertex (green), the selected marker's vertex (cyan)
   render::LineLayer mapLines;

@@ -101,7 +101,8 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
                 " markers present; alignment needs at least three (choose another --neutral-frame)");
   Eigen::MatrixXd src = gatherRows(take.positions[f0], present0);
   Eigen::MatrixXd dst(present0.size(), 3);
-  for (size_t i = 0; i < present0.size(); ++i) dst.row(static_cast<Eigen::Index>(i)) = rig.neutral.row(markerVertices[present0[i]]);
+  for (size_t i = 0; i < present0.size(); ++i)
+    dst.row(static_cast<Eigen::Index>(i)) = rig.neutral.row(markerVertices[present0[i]]);
   {
     Eigen::MatrixXd centred = src.rowwise() - src.colwise().mean();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
@@ -126,7 +127,8 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
   {
     Eigen::MatrixXd a0 = toRig(take.positions[f0]);
     for (int m = 0; m < nm; ++m)
-      reference.row(m) = take.present(f0, m) ? Eigen::RowVector3d(a0.row(m)) : Eigen::RowVector3d(rig.neutral.row(markerVertices[m]));
+      reference.row(m) =
+          take.present(f0, m) ? Eigen::RowVector3d(a0.row(m)) : Eigen::RowVector3d(rig.neutral.row(markerVertices[m]));
   }
 
   // 2. Stable markers.

@@ -43,16 +43,16 @@ struct AlignmentOptions {
 };
 
 struct Alignment {
-  int neutralFrameIndex = 0;            ///< index into the take's frames
+  int neutralFrameIndex = 0;                               ///< index into the take's frames
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< similarity: x_rig = scale * R * x + t
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   double scale = 1.0;
-  double neutralRms = 0.0;              ///< RMS of the similarity fit on the neutral frame, rig units
-  std::vector<int> stableMarkers;       ///< take marker indices used for stabilisation
+  double neutralRms = 0.0;                    ///< RMS of the similarity fit on the neutral frame, rig units
+  std::vector<int> stableMarkers;             ///< take marker indices used for stabilisation
   std::vector<Eigen::Isometry3d> headMotion;  ///< per frame: the rigid transform that was removed
-  std::vector<double> stableRms;        ///< per frame: RMS residual of the rigid fit on stable markers, rig units
-  int framesWithoutStableFit = 0;       ///< frames where too few stable markers were present (previous pose kept)
-  std::vector<Eigen::MatrixXd> aligned;  ///< per frame, #M by 3 marker positions in rig space (NaN = missing)
+  std::vector<double> stableRms;              ///< per frame: RMS residual of the rigid fit on stable markers, rig units
+  int framesWithoutStableFit = 0;             ///< frames where too few stable markers were present (previous pose kept)
+  std::vector<Eigen::MatrixXd> aligned;       ///< per frame, #M by 3 marker positions in rig space (NaN = missing)
   std::vector<Eigen::MatrixXd> displacement;  ///< per frame, #M by 3 target displacements r (NaN = missing)
 };
 

@@ -30,7 +30,7 @@ struct BlendOptions {
 
 /// One frame's per-feature weights: the chosen label and its two weights (w0 = 1 - wa - wb).
 struct FeatureWeights {
-  std::vector<int> labels;  ///< F
+  std::vector<int> labels;    ///< F
   std::vector<float> wa, wb;  ///< F
 };
 
@@ -42,7 +42,8 @@ class Blender {
   /// The blended mesh, #V by 3, rig units.
   void blend(const LabelSet& labels, const FeatureWeights& w, Eigen::MatrixXd& out) const;
   /// Blended positions of a few vertices only (k by 3).
-  Eigen::MatrixXd blendVertices(const LabelSet& labels, const FeatureWeights& w, const std::vector<int>& vertices) const;
+  Eigen::MatrixXd blendVertices(const LabelSet& labels, const FeatureWeights& w,
+                                const std::vector<int>& vertices) const;
   /// W_p(v) of one pose over all vertices (#V).
   Eigen::VectorXf poseWeightField(const LabelSet& labels, const FeatureWeights& w, int pose) const;
   /// Every pose's W_p averaged over the moving vertices (P values): the curves an animator keys on a rig.
@@ -60,9 +61,9 @@ class Blender {
  private:
   const Rig& rig_;
   double sigma_ = 1.0;
-  std::vector<int> offsets_;   ///< #V+1
-  std::vector<int> features_;  ///< contributing features per vertex
-  std::vector<float> phi_;     ///< their normalised weights
+  std::vector<int> offsets_;     ///< #V+1
+  std::vector<int> features_;    ///< contributing features per vertex
+  std::vector<float> phi_;       ///< their normalised weights
   std::vector<double> meanPhi_;  ///< per feature: mean of phi over the moving vertices
 };
 

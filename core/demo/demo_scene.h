@@ -23,10 +23,10 @@ struct DemoScene {
 };
 
 struct DemoSceneOptions {
-  int markers = 48;          ///< markers on the face
-  double noise = 0.02;       ///< rig units (cm): 0.2 mm
-  double occlusion = 0.01;   ///< fraction of samples missing
-  double unitScale = 10.0;   ///< the take is in millimetres
+  int markers = 48;             ///< markers on the face
+  double noise = 0.02;          ///< rig units (cm): 0.2 mm
+  double occlusion = 0.01;      ///< fraction of samples missing
+  double unitScale = 10.0;      ///< the take is in millimetres
   int performanceFrames = 600;  ///< after the 30 lead-in frames
   uint64_t seed = 2008;
 };

@@ -97,9 +97,12 @@ FeatureGraph buildFeatureGraph(const Rig& rig, const MeshTopology& topology, con
 
 std::string graphKindName(GraphKind kind) {
   switch (kind) {
-    case GraphKind::GeodesicVoronoi: return "geodesic";
-    case GraphKind::KNearest: return "knn";
-    case GraphKind::MeshEdges: return "mesh";
+    case GraphKind::GeodesicVoronoi:
+      return "geodesic";
+    case GraphKind::KNearest:
+      return "knn";
+    case GraphKind::MeshEdges:
+      return "mesh";
   }
   return "?";
 }

@@ -28,7 +28,7 @@ struct FeatureGraphOptions {
 };
 
 struct FeatureGraph {
-  std::vector<std::pair<int, int>> edges;     ///< undirected, i < j, ascending
+  std::vector<std::pair<int, int>> edges;    ///< undirected, i < j, ascending
   std::vector<std::vector<int>> neighbours;  ///< per feature, ascending
   int numFeatures() const { return static_cast<int>(neighbours.size()); }
   /// Patch N_i: i itself first, then its neighbours.

@@ -13,7 +13,7 @@
 namespace blendmap::core {
 
 struct MeshTopology {
-  std::vector<int> offsets;    ///< #V+1
+  std::vector<int> offsets;     ///< #V+1
   std::vector<int> neighbours;  ///< adjacent vertices of v: neighbours[offsets[v] .. offsets[v+1]), sorted
   std::vector<double> lengths;  ///< edge lengths on the neutral, parallel to neighbours
 

@@ -74,7 +74,8 @@ void MetricsAccumulator::addFrame(const Eigen::MatrixXd& output, const Eigen::Ma
                                   const std::vector<int>& markerVertices, const std::vector<bool>& heldOut,
                                   const Eigen::MatrixXd* truth) {
   Eigen::MatrixXd at(markerVertices.size(), 3);
-  for (size_t m = 0; m < markerVertices.size(); ++m) at.row(static_cast<Eigen::Index>(m)) = output.row(markerVertices[m]);
+  for (size_t m = 0; m < markerVertices.size(); ++m)
+    at.row(static_cast<Eigen::Index>(m)) = output.row(markerVertices[m]);
   addMarkers(at, targets, heldOut);
   if (!truth) return;
   const Eigen::Index k = static_cast<Eigen::Index>(moving_.size());

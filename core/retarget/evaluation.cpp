@@ -70,8 +70,10 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
   }
   acc.finish(ev.metrics);
   // Labels, flips and pose sets do not apply to the global solve: those metrics stay kNone.
-  if (!masks.empty() && static_cast<int>(masks.size()) == nf) poseSetMetrics(masks, r.graph(), ev.metrics);
-  else if (!global) labelMetrics(labels, r.graph(), r.labels(), ev.metrics);
+  if (!masks.empty() && static_cast<int>(masks.size()) == nf)
+    poseSetMetrics(masks, r.graph(), ev.metrics);
+  else if (!global)
+    labelMetrics(labels, r.graph(), r.labels(), ev.metrics);
   ev.metrics.activePosesPerFrame = nf ? activeSum / nf : TakeMetrics::kNone;
   ev.blendMs = ms;
   return ev;

@@ -19,10 +19,14 @@ double msSince(Clock::time_point t0) {
 
 std::string solverName(SolverKind kind) {
   switch (kind) {
-    case SolverKind::Independent: return "independent";
-    case SolverKind::Bp: return "bp";
-    case SolverKind::Global: return "global";
-    case SolverKind::PoseSets: return "sets";
+    case SolverKind::Independent:
+      return "independent";
+    case SolverKind::Bp:
+      return "bp";
+    case SolverKind::Global:
+      return "global";
+    case SolverKind::PoseSets:
+      return "sets";
   }
   return "?";
 }
@@ -218,7 +222,8 @@ void Retargeter::computeWeights(int frame, const FrameCosts& costs, const FrameS
   w.wa.resize(nf);
   w.wb.resize(nf);
   for (int i = 0; i < nf; ++i) {
-    if (costs.projection.present[i] == 0 && previous && previous->solved && previous->weights.labels[i] == w.labels[i]) {
+    if (costs.projection.present[i] == 0 && previous && previous->solved &&
+        previous->weights.labels[i] == w.labels[i]) {
       // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
       w.wa[i] = previous->weights.wa[i];
       w.wb[i] = previous->weights.wb[i];
@@ -251,7 +256,8 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
       bp = local.get();
     }
     bp->setOptions(params.bp);
-    out.stats = bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, out.weights.labels, visitor, frame);
+    out.stats =
+        bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, out.weights.labels, visitor, frame);
   }
   computeWeights(frame, *costs, previous, out);
   if (params.refit.enabled) {
@@ -344,7 +350,8 @@ FrameSolution Retargeter::solvePoseSetFrame(int frame, const FrameSolution* prev
         previous->sets.mask(i) != out.sets.mask(i))
       continue;
     // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
-    for (int q = 0; q < k; ++q) out.sets.weights[static_cast<size_t>(i) * k + q] = previous->sets.weights[static_cast<size_t>(i) * k + q];
+    for (int q = 0; q < k; ++q)
+      out.sets.weights[static_cast<size_t>(i) * k + q] = previous->sets.weights[static_cast<size_t>(i) * k + q];
   }
   if (params.refit.enabled)
     refit_->refit(featureDisplacements(frame), out.sets, params.refit,
@@ -357,9 +364,9 @@ FrameSolution Retargeter::solvePoseSetFrame(int frame, const FrameSolution* prev
 
 FrameSolution Retargeter::solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const {
   FrameSolution out;
-  const Eigen::VectorXd* prev =
-      previous && previous->solved && previous->globalWeights.size() == rig_.numPoses() ? &previous->globalWeights
-                                                                                         : nullptr;
+  const Eigen::VectorXd* prev = previous && previous->solved && previous->globalWeights.size() == rig_.numPoses()
+                                    ? &previous->globalWeights
+                                    : nullptr;
   Eigen::VectorXd w;
   if (prev) w = *prev;
   double data = 0.0, temporal = 0.0;

@@ -17,10 +17,10 @@
 
 #include "core/align/alignment.h"
 #include "core/blend/blender.h"
+#include "core/blend/pose_set_weights.h"
 #include "core/cost/patch_costs.h"
 #include "core/graph/feature_graph.h"
 #include "core/graph/mesh_topology.h"
-#include "core/blend/pose_set_weights.h"
 #include "core/retarget/blend_refit.h"
 #include "core/retarget/global_solver.h"
 #include "core/retarget/pose_set_solver.h"
@@ -43,10 +43,10 @@ SolverKind parseSolverKind(const std::string& name);
 
 /// What is fixed when a Retargeter is built.
 struct RetargetSetup {
-  AlignmentOptions alignment;   ///< neutral frame, stable markers, displacement reference
-  FeatureGraphOptions graph;    ///< how features are connected
-  CostOptions cost;             ///< normalisation and weight domain
-  BlendOptions blend;           ///< how feature weights spread over the mesh
+  AlignmentOptions alignment;     ///< neutral frame, stable markers, displacement reference
+  FeatureGraphOptions graph;      ///< how features are connected
+  CostOptions cost;               ///< normalisation and weight domain
+  BlendOptions blend;             ///< how feature weights spread over the mesh
   PoseSetBlendOptions poseBlend;  ///< variants of the blend (per-pose normalisation, consensus off the surface)
   /// Take markers that are not features (held out for validation); they are still aligned and measured.
   std::vector<int> excludedMarkers;
@@ -63,9 +63,9 @@ struct RetargetSetup {
 /// What may change between solves.
 struct SolveParams {
   SolverKind solver = SolverKind::Bp;
-  double ks = 0.1;  ///< spatial smoothness weight k_s (normalised cost units)
-  double kt = 0.1;  ///< temporal smoothness weight k_t
-  BpOptions bp;     ///< sweeps, tolerance, damping, warm start
+  double ks = 0.1;            ///< spatial smoothness weight k_s (normalised cost units)
+  double kt = 0.1;            ///< temporal smoothness weight k_t
+  BpOptions bp;               ///< sweeps, tolerance, damping, warm start
   GlobalSolveOptions global;  ///< SolverKind::Global: temporal weight, bounds, active-pose threshold
   PoseSetOptions sets;        ///< SolverKind::PoseSets: set size, candidates, weight domain
   BlendRefitOptions refit;    ///< any local solver: re-solve the chosen sets' weights so the blend fits (off)

@@ -11,9 +11,9 @@
 namespace blendmap::core {
 
 struct ObjMesh {
-  Eigen::MatrixXd vertices;      ///< #V by 3
+  Eigen::MatrixXd vertices;         ///< #V by 3
   std::vector<int> faceOffsets{0};  ///< #F+1 offsets into faceIndices
-  std::vector<int> faceIndices;  ///< 0-based vertex indices of all polygons, concatenated
+  std::vector<int> faceIndices;     ///< 0-based vertex indices of all polygons, concatenated
 };
 
 /// Reads positions and faces. Throws Error naming the file (and line where known).

@@ -44,8 +44,9 @@ void Rig::validate(const std::string& context) const {
   if (neutral.cols() != 3) throw Error(context + ": the neutral mesh must be #V by 3");
   if (!neutral.allFinite()) throw Error(context + ": the neutral mesh has NaN or infinite coordinates");
   if (poseNames.size() != deltas.size()) throw Error(context + ": pose names and pose data disagree");
-  if (numPoses() < 2) throw Error(context + ": a rig needs at least two poses besides the neutral (it has " +
-                                  std::to_string(numPoses()) + ")");
+  if (numPoses() < 2)
+    throw Error(context + ": a rig needs at least two poses besides the neutral (it has " + std::to_string(numPoses()) +
+                ")");
   for (int p = 0; p < numPoses(); ++p) {
     if (deltas[p].rows() != neutral.rows() || deltas[p].cols() != 3)
       throw Error(context + ": pose '" + poseNames[p] + "' has " + std::to_string(deltas[p].rows()) +

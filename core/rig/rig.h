@@ -12,13 +12,13 @@
 namespace blendmap::core {
 
 struct Rig {
-  std::string source;                  ///< where it was loaded from (folder, manifest or "demo")
+  std::string source;                   ///< where it was loaded from (folder, manifest or "demo")
   std::string neutralName = "neutral";  ///< name of the neutral (its file stem when loaded from OBJs)
-  Eigen::MatrixXd neutral;             ///< #V by 3, neutral vertex positions, rig units
-  std::vector<std::string> poseNames;  ///< n-1 pose names (the neutral is not a pose here)
+  Eigen::MatrixXd neutral;              ///< #V by 3, neutral vertex positions, rig units
+  std::vector<std::string> poseNames;   ///< n-1 pose names (the neutral is not a pose here)
   std::vector<Eigen::MatrixXd> deltas;  ///< n-1 matrices, each #V by 3: P_p - P0, rig units
-  std::vector<int> faceOffsets{0};     ///< #F+1 offsets into faceIndices
-  std::vector<int> faceIndices;        ///< 0-based vertex indices of all polygons, concatenated
+  std::vector<int> faceOffsets{0};      ///< #F+1 offsets into faceIndices
+  std::vector<int> faceIndices;         ///< 0-based vertex indices of all polygons, concatenated
 
   int numVertices() const { return static_cast<int>(neutral.rows()); }
   /// Number of non-neutral poses (n-1 in method.md's notation).

@@ -34,8 +34,9 @@ RigFiles filesFromFolder(const std::string& folder) {
   for (const auto& p : objs)
     if (toLower(fileStem(p)).find("neutral") != std::string::npos) neutrals.push_back(p);
   if (neutrals.empty())
-    throw Error(folder + ": no OBJ whose name contains 'neutral'; rename the neutral mesh (e.g. Neutral.obj) or "
-                         "write a rig.json naming it");
+    throw Error(folder +
+                ": no OBJ whose name contains 'neutral'; rename the neutral mesh (e.g. Neutral.obj) or "
+                "write a rig.json naming it");
   if (neutrals.size() > 1)
     throw Error(folder + ": several OBJs have 'neutral' in their name (" + fileStem(neutrals[0]) + ", " +
                 fileStem(neutrals[1]) + "); write a rig.json naming the neutral");

@@ -294,9 +294,9 @@ BpFrameStats BpSolver::solveFrame(const float* unary, const std::vector<int>& pr
   const size_t L = static_cast<size_t>(labels_.size());
   const bool temporal = !previous.empty() && kt != 0.0;
   const float k = static_cast<float>(kt);
-  const int threads = options_.threads > 0 ? std::min(options_.threads, 256)
-                     : nf >= kAutoThreadFeatures ? std::max(1, static_cast<int>(std::thread::hardware_concurrency()))
-                                                 : 1;
+  const int threads = options_.threads > 0        ? std::min(options_.threads, 256)
+                      : nf >= kAutoThreadFeatures ? std::max(1, static_cast<int>(std::thread::hardware_concurrency()))
+                                                  : 1;
   if (threads > 1 && (!pool_ || pool_->size != threads)) {
     pool_.reset();
     pool_ = std::make_unique<Pool>(*this, threads, nf);

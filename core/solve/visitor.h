@@ -13,9 +13,15 @@ class SolveVisitor {
  public:
   virtual ~SolveVisitor() = default;
   /// After each BP sweep (forward + backward) of one frame. `change` is the largest message change of the sweep.
-  virtual bool sweep(int frameIndex, int sweep, double change) { (void)frameIndex, (void)sweep, (void)change; return true; }
+  virtual bool sweep(int frameIndex, int sweep, double change) {
+    (void)frameIndex, (void)sweep, (void)change;
+    return true;
+  }
   /// After each frame of a take is solved; `done` of `total` frames.
-  virtual bool frame(int frameIndex, int done, int total) { (void)frameIndex, (void)done, (void)total; return true; }
+  virtual bool frame(int frameIndex, int done, int total) {
+    (void)frameIndex, (void)done, (void)total;
+    return true;
+  }
 };
 
 /// A visitor that stops when a flag is raised (set from another thread).

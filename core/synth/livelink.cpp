@@ -65,7 +65,8 @@ LiveLinkTake readLiveLinkCsv(const std::string& path, double fps) {
       throw Error(where + ": expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()) +
                   " (is the file truncated?)");
     double t;
-    if (!parseTimecode(f[0], recordRate, t)) throw Error(where + ": the timecode '" + f[0] + "' is not HH:MM:SS:FF.fff");
+    if (!parseTimecode(f[0], recordRate, t))
+      throw Error(where + ": the timecode '" + f[0] + "' is not HH:MM:SS:FF.fff");
     Eigen::VectorXd v(columns.size());
     for (size_t k = 0; k < columns.size(); ++k)
       if (!parseDouble(f[columns[k]], v[static_cast<Eigen::Index>(k)]))

@@ -31,9 +31,9 @@ LiveLinkTake readLiveLinkCsv(const std::string& path, double fps = 60.0);
 std::string arkitToRigName(const std::string& arkit);
 
 struct CurveBinding {
-  Eigen::MatrixXd weights;               ///< frames by rig poses, clamped to [0, 1]
-  std::vector<std::string> unmatched;    ///< channels that drive nothing (head angles, TongueOut on ICT, ...)
-  std::vector<std::string> undriven;     ///< rig poses no channel drives
+  Eigen::MatrixXd weights;             ///< frames by rig poses, clamped to [0, 1]
+  std::vector<std::string> unmatched;  ///< channels that drive nothing (head angles, TongueOut on ICT, ...)
+  std::vector<std::string> undriven;   ///< rig poses no channel drives
 };
 
 /// Maps the take's channels onto the rig's poses.

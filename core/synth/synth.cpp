@@ -111,7 +111,8 @@ SynthResult synthesize(const Rig& rig, const Eigen::MatrixXd& weights, const Syn
   for (double& p : phase) p = rng.uniform(0.0, 6.283185307179586);
   const double size = rig.diagonal();
   const Eigen::Vector3d pivot = rig.neutral.colwise().mean().transpose();
-  const Eigen::Vector3d offset = o.offset ? Eigen::Vector3d(0.4 * size, -0.8 * size, 1.6 * size) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d offset =
+      o.offset ? Eigen::Vector3d(0.4 * size, -0.8 * size, 1.6 * size) : Eigen::Vector3d::Zero();
   const double deg = 3.14159265358979 / 180.0;
 
   r.truth.resize(nf);
@@ -127,7 +128,8 @@ SynthResult synthesize(const Rig& rig, const Eigen::MatrixXd& weights, const Syn
       const double roll = s * 2.5 * deg * std::sin(0.31 * t + phase[2]);
       Eigen::Vector3d shift(std::sin(0.5 * t + phase[3]), std::sin(0.37 * t + phase[4]), std::sin(0.23 * t + phase[5]));
       head.translate(pivot + s * 0.05 * size * shift);
-      head.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
+      head.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
                   Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()));
       head.translate(-pivot);
     }
@@ -137,7 +139,8 @@ SynthResult synthesize(const Rig& rig, const Eigen::MatrixXd& weights, const Syn
       if (o.noise > 0) x += o.noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
       x = head * x;
       P.row(m) = (o.unitScale * (x + offset)).transpose();
-      if (o.occlusion > 0 && f > 0 && rng.uniform() < o.occlusion) P.row(m).setConstant(std::numeric_limits<double>::quiet_NaN());
+      if (o.occlusion > 0 && f > 0 && rng.uniform() < o.occlusion)
+        P.row(m).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     r.take.positions[f] = std::move(P);
     r.take.frameNumbers.push_back(f);

@@ -49,10 +49,10 @@ struct SynthOptions {
 };
 
 struct SynthResult {
-  Take take;                         ///< the observed markers
-  MarkerMap map;                     ///< marker -> rig vertex
+  Take take;                           ///< the observed markers
+  MarkerMap map;                       ///< marker -> rig vertex
   std::vector<Eigen::MatrixXd> truth;  ///< per frame, #V by 3, rig space
-  Eigen::MatrixXd curves;            ///< frames by poses, the true weights (lead-in rows are zero)
+  Eigen::MatrixXd curves;              ///< frames by poses, the true weights (lead-in rows are zero)
 };
 
 /// `weights` is frames by rig poses (without the lead-in, which is added).

@@ -66,8 +66,8 @@ std::vector<int> resolveMarkerVertices(const Take& take, const MarkerMap* map, i
     long v;
     if (name.size() > 1 && name[0] == 'v' && parseInt(name.substr(1), v)) {
       if (v < 0 || v >= numVertices)
-        throw Error(take.source + ": marker '" + name + "' names vertex " + std::to_string(v) +
-                    " but the rig has " + std::to_string(numVertices) + " vertices (wrong rig for this take?)");
+        throw Error(take.source + ": marker '" + name + "' names vertex " + std::to_string(v) + " but the rig has " +
+                    std::to_string(numVertices) + " vertices (wrong rig for this take?)");
       out[m] = static_cast<int>(v);
       continue;
     }

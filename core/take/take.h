@@ -11,10 +11,10 @@
 namespace blendmap::core {
 
 struct Take {
-  std::string source;                    ///< file it came from
-  double fps = 60.0;                     ///< frames per second
-  std::vector<std::string> markerNames;  ///< #M names, unique
-  std::vector<int> frameNumbers;         ///< #F frame numbers as in the file
+  std::string source;                      ///< file it came from
+  double fps = 60.0;                       ///< frames per second
+  std::vector<std::string> markerNames;    ///< #M names, unique
+  std::vector<int> frameNumbers;           ///< #F frame numbers as in the file
   std::vector<Eigen::MatrixXd> positions;  ///< #F matrices, each #M by 3; NaN rows are missing samples
 
   int numFrames() const { return static_cast<int>(positions.size()); }

@@ -33,7 +33,9 @@ std::vector<std::string_view> splitLines(const std::string& text) {
   return lines;
 }
 
-bool blank(std::string_view s) { return s.find_first_not_of(" \t") == std::string_view::npos; }
+bool blank(std::string_view s) {
+  return s.find_first_not_of(" \t") == std::string_view::npos;
+}
 
 void checkFps(double fps, const std::string& source) {
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 100000.0)
@@ -192,8 +194,7 @@ Take readTakeTrc(const std::string& path, const TakeLoadOptions& options) {
 
 Take loadTake(const std::string& path, const TakeLoadOptions& options) {
   const TakeReader* reader = findTakeReader(path);
-  if (!reader)
-    throw Error(path + ": unknown take format; use a long CSV (frame,marker,x,y,z), TRC" + takeFormatList());
+  if (!reader) throw Error(path + ": unknown take format; use a long CSV (frame,marker,x,y,z), TRC" + takeFormatList());
   return reader->read(path, options);
 }
 
@@ -212,15 +213,16 @@ std::string takeCsvText(const Take& take) {
   return out;
 }
 
-void writeTakeCsv(const Take& take, const std::string& path) { writeFileAtomic(path, takeCsvText(take)); }
+void writeTakeCsv(const Take& take, const std::string& path) {
+  writeFileAtomic(path, takeCsvText(take));
+}
 
 void writeTakeTrc(const Take& take, const std::string& path, const std::string& units) {
   writeFileAtomic(path, [&](std::ostream& o) {
     o << "PathFileType\t4\t(X/Y/Z)\t" << path << "\n";
     o << "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
     o << take.fps << '\t' << take.fps << '\t' << take.numFrames() << '\t' << take.numMarkers() << '\t' << units << '\t'
-      << take.fps << '\t' << (take.frameNumbers.empty() ? 1 : take.frameNumbers[0]) << '\t' << take.numFrames()
-      << "\n";
+      << take.fps << '\t' << (take.frameNumbers.empty() ? 1 : take.frameNumbers[0]) << '\t' << take.numFrames() << "\n";
     o << "Frame#\tTime";
     for (const auto& n : take.markerNames) o << '\t' << n << "\t\t";
     o << "\n\t";

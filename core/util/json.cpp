@@ -13,12 +13,18 @@ namespace blendmap::core {
 namespace {
 const char* typeName(Json::Type t) {
   switch (t) {
-    case Json::Type::Null: return "null";
-    case Json::Type::Bool: return "a boolean";
-    case Json::Type::Number: return "a number";
-    case Json::Type::String: return "a string";
-    case Json::Type::Array: return "an array";
-    case Json::Type::Object: return "an object";
+    case Json::Type::Null:
+      return "null";
+    case Json::Type::Bool:
+      return "a boolean";
+    case Json::Type::Number:
+      return "a number";
+    case Json::Type::String:
+      return "a string";
+    case Json::Type::Array:
+      return "an array";
+    case Json::Type::Object:
+      return "an object";
   }
   return "?";
 }
@@ -31,11 +37,21 @@ void appendEscaped(std::string& out, const std::string& s) {
   out += '"';
   for (unsigned char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];
@@ -133,14 +149,30 @@ class Parser {
       if (pos_ >= s_.size()) fail("a string is not closed (truncated file?)");
       char e = s_[pos_++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           if (pos_ + 4 > s_.size()) fail("a \\u escape is cut short");
           for (size_t k = pos_; k < pos_ + 4; ++k)
@@ -159,7 +191,8 @@ class Parser {
           }
           break;
         }
-        default: fail(std::string("unknown escape \\") + e);
+        default:
+          fail(std::string("unknown escape \\") + e);
       }
     }
     return out;
@@ -310,8 +343,12 @@ void Json::dumpTo(std::string& out, int indent, int depth) const {
     out.append(static_cast<size_t>(indent * d), ' ');
   };
   switch (type_) {
-    case Type::Null: out += "null"; break;
-    case Type::Bool: out += bool_ ? "true" : "false"; break;
+    case Type::Null:
+      out += "null";
+      break;
+    case Type::Bool:
+      out += bool_ ? "true" : "false";
+      break;
     case Type::Number: {
       if (!std::isfinite(number_)) {
         out += "null";
@@ -324,7 +361,9 @@ void Json::dumpTo(std::string& out, int indent, int depth) const {
       }
       break;
     }
-    case Type::String: appendEscaped(out, string_); break;
+    case Type::String:
+      appendEscaped(out, string_);
+      break;
     case Type::Array: {
       out += '[';
       // Short arrays of scalars stay on one line: per-frame records and curves read better that way.
@@ -355,8 +394,12 @@ void Json::dumpTo(std::string& out, int indent, int depth) const {
   }
 }
 
-Json Json::parse(const std::string& text, const std::string& source) { return Parser(text, source).parseDocument(); }
+Json Json::parse(const std::string& text, const std::string& source) {
+  return Parser(text, source).parseDocument();
+}
 
-Json Json::parseFile(const std::string& path) { return parse(readTextFile(path, "JSON file"), path); }
+Json Json::parseFile(const std::string& path) {
+  return parse(readTextFile(path, "JSON file"), path);
+}
 
 }  // namespace blendmap::core

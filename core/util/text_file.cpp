@@ -15,8 +15,7 @@ namespace blendmap::core {
 
 std::string readTextFile(const std::string& path, const std::string& what) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw Error(path + ": " + what + " not found (check the path)");
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": " + what + " not found (check the path)");
   if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, expected a " + what + " file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open " + what + ": " + std::strerror(errno));
@@ -82,7 +81,9 @@ std::string toLower(std::string s) {
   return s;
 }
 
-std::string fileStem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+std::string fileStem(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
 
 std::string fileExtension(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();

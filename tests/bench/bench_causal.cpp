@@ -83,7 +83,9 @@ void causalFast(benchmark::State& state, int bpThreads, bool warm, CausalResult&
   state.SetLabel(core::simd::kernels().name);
 }
 
-void BM_CausalFast(benchmark::State& state) { causalFast(state, 1, true, fastResult()); }
+void BM_CausalFast(benchmark::State& state) {
+  causalFast(state, 1, true, fastResult());
+}
 
 // Variants: two threads for the sweeps (bitwise the same labels), and messages reset every frame (no warm start).
 void BM_CausalFastTwoThreads(benchmark::State& state) {

@@ -127,9 +127,9 @@ void printSummary(const std::string& loadBefore) {
                   fastCpu / refCpu);
     }
   }
-  for (const auto& [name, what] : {std::pair<const char*, const char*>{"BM_CausalFastTwoThreads",
-                                                                       "causal BP + unary, BP sweeps on 2 threads"},
-                                    {"BM_CausalFastColdStart", "causal BP + unary, 1 thread, no warm start"}})
+  for (const auto& [name, what] :
+       {std::pair<const char*, const char*>{"BM_CausalFastTwoThreads", "causal BP + unary, BP sweeps on 2 threads"},
+        {"BM_CausalFastColdStart", "causal BP + unary, 1 thread, no warm start"}})
     if (R.has(name) && R.has("BM_CausalFast")) {
       line((std::string(what) + ": per frame").c_str(), name, R.medianCounter(name, "frames"), "ms");
       std::printf("  %-58s %10.2fx wall  mean sweeps %.2f (warm, 1 thread: %.2f)\n", "  time / fast (1 thread, warm)",

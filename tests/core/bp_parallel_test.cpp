@@ -45,7 +45,7 @@ struct TakeRun {
 };
 
 TakeRun solveTake(const LabelSet& labels, const FeatureGraph& graph, const std::vector<std::vector<float>>& unaries,
-              const std::vector<double>& ks, BpOptions options) {
+                  const std::vector<double>& ks, BpOptions options) {
   BpSolver bp(labels, graph, options);
   TakeRun out;
   std::vector<int> prev, t;

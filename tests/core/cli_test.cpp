@@ -90,7 +90,8 @@ TEST_F(CliTest, RetargetWritesEveryOutputInItsFormat) {
   EXPECT_EQ(pc2.size(), 32u + 40u * 256u * 12u);
 
   auto report = blendmap::core::Json::parseFile(out + "/report.json");
-  for (const char* key : {"solver", "ks", "kt", "frames", "features", "labels", "metrics", "timings", "graph", "per_frame"})
+  for (const char* key :
+       {"solver", "ks", "kt", "frames", "features", "labels", "metrics", "timings", "graph", "per_frame"})
     EXPECT_TRUE(report.contains(key)) << key;
   EXPECT_EQ(report.find("frames")->asNumber(), 40);
   EXPECT_EQ(report.find("features")->asNumber(), 25);
@@ -124,7 +125,8 @@ TEST_F(CliTest, FailedRunLeavesAnExistingOutputUntouched) {
   auto r = runCli("retarget --rig '" + rig + "' --take '" + dir.str("nope.csv") + "' --out '" + out + "'");
   EXPECT_NE(r.exitCode, 0);
   EXPECT_EQ(slurp(out + "/report.json"), before);
-  EXPECT_EQ(blendmap::test::listFiles(out), (std::vector<std::string>{"curves.csv", "labels.csv", "mesh.pc2", "report.json"}));
+  EXPECT_EQ(blendmap::test::listFiles(out),
+            (std::vector<std::string>{"curves.csv", "labels.csv", "mesh.pc2", "report.json"}));
 }
 
 TEST_F(CliTest, TruncatedObj) {
@@ -183,7 +185,9 @@ TEST_F(CliTest, MarkerVertexOutsideRig) {
   expectFailure(retarget(), "v9999");
 }
 
-TEST_F(CliTest, UnknownStableMarker) { expectFailure(retarget("--stable v17,v20,forehead"), "forehead"); }
+TEST_F(CliTest, UnknownStableMarker) {
+  expectFailure(retarget("--stable v17,v20,forehead"), "forehead");
+}
 
 TEST_F(CliTest, NeutralFrameWithTooFewMarkers) {
   // Frame 0 keeps only two markers.
@@ -297,8 +301,8 @@ TEST(Cli, HelpListsCommandsAndOptions) {
   for (const char* c : {"retarget", "synth", "demo"}) EXPECT_NE(r.output.find(c), std::string::npos) << c;
   r = runCli("retarget --help");
   EXPECT_EQ(r.exitCode, 0);
-  for (const char* o : {"--rig", "--take", "--map", "--solver", "--ks", "--kt", "--neutral-frame", "--stable", "--truth",
-                        "--out"})
+  for (const char* o :
+       {"--rig", "--take", "--map", "--solver", "--ks", "--kt", "--neutral-frame", "--stable", "--truth", "--out"})
     EXPECT_NE(r.output.find(o), std::string::npos) << o;
   r = runCli("synth --help");
   for (const char* o : {"--markers", "--noise", "--head-motion", "--occlusion", "--unit-scale", "--seed"})

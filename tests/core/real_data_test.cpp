@@ -63,8 +63,8 @@ TEST_F(IctLiveLink, BpIsSmootherThanTheBaselineAtEqualError) {
   RecordProperty("independent_poses_per_frame", std::to_string(posesI));
   RecordProperty("bp_poses_per_frame", std::to_string(posesB));
   RecordProperty("dense_rms_ratio_bp_over_independent", std::to_string(rmsB / rmsI));
-  std::cout << "ICT + Live Link: flips " << flipsI << " -> " << flipsB << ", poses/frame " << posesI << " -> "
-            << posesB << ", dense RMS " << rmsI << " -> " << rmsB << " cm\n";
+  std::cout << "ICT + Live Link: flips " << flipsI << " -> " << flipsB << ", poses/frame " << posesI << " -> " << posesB
+            << ", dense RMS " << rmsI << " -> " << rmsB << " cm\n";
   EXPECT_LE(flipsB * 10.0, flipsI) << "BP must flip at least 10x fewer labels than the baseline";
   EXPECT_LE(posesB * 2.0, posesI) << "BP must use at least 2x fewer poses per frame";
   EXPECT_LE(rmsB, 1.05 * rmsI) << "BP's dense RMS must be no worse than 1.05x the baseline's";

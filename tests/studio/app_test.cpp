@@ -4,40 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include "app/studio/studio_app.h"
 #include "render/renderer.h"
+#include "studio_test_support.h"
 
 namespace fs = std::filesystem;
 using namespace blendmap;
-
-namespace {
-studio::StudioOptions synchronousOptions(const fs::path& config) {
-  studio::StudioOptions o;
-  o.synchronousLoad = true;
-  o.scheduler.background = false;
-  o.persistent = true;
-  o.configDir = config.string();
-  o.autosaveSeconds = 1e9;
-  return o;
-}
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("blendmap-studio-app-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(reinterpret_cast<uintptr_t>(this)));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-}  // namespace
+using studio::test::synchronousOptions;
+using studio::test::TempDir;
 
 TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
   TempDir tmp;

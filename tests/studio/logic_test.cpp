@@ -16,25 +16,12 @@
 #include "render/mesh_data.h"
 #include "render/renderer.h"
 #include "render/shader_sources.h"
+#include "studio_test_support.h"
 #include "ui/ui_state.h"
 
 namespace fs = std::filesystem;
 using namespace blendmap;
-
-namespace {
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("blendmap-studio-test-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(reinterpret_cast<uintptr_t>(this)));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-}  // namespace
+using studio::test::TempDir;
 
 TEST(UiState, ColoringNamesRoundTrip) {
   for (const std::string name : {"poseset", "weight:jawOpen", "error", "flips", "plain"}) {

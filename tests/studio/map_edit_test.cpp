@@ -17,34 +17,14 @@
 #include "core/rig/rig_io.h"
 #include "core/take/marker_map_edit.h"
 #include "core/take/take_io.h"
+#include "studio_test_support.h"
 
 namespace fs = std::filesystem;
 using namespace blendmap;
+using studio::test::synchronousOptions;
+using studio::test::TempDir;
 
 namespace {
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("blendmap-studio-map-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(reinterpret_cast<uintptr_t>(this)));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-studio::StudioOptions synchronousOptions(const fs::path& config) {
-  studio::StudioOptions o;
-  o.synchronousLoad = true;
-  o.scheduler.background = false;
-  o.persistent = true;
-  o.configDir = config.string();
-  o.autosaveSeconds = 1e9;
-  return o;
-}
-
 /// A face vertex near marker m's vertex that is not already some marker's vertex.
 int nearbyFreeVertex(const studio::Document& d, int m) {
   const Eigen::RowVector3d p = d.rig.neutral.row(d.markerVertices[m]);

@@ -151,7 +151,9 @@ TEST_F(DemoDocument, PoseSetColouringAndLegendAgree) {
   double total = 0;
   for (size_t k = 0; k < legend.size(); ++k) {
     total += legend[k].coverage;
-    if (k) EXPECT_GE(legend[k - 1].coverage, legend[k].coverage) << "largest first";
+    if (k) {
+      EXPECT_GE(legend[k - 1].coverage, legend[k].coverage) << "largest first";
+    }
     EXPECT_FALSE(legend[k].poseA.empty());
   }
   EXPECT_NEAR(total, 1.0, 1e-9);
@@ -203,7 +205,9 @@ TEST_F(DemoDocument, InspectorListsTheChosenSetAndCheaperOrCloseAlternatives) {
   int chosen = 0;
   for (size_t k = 0; k < m.alternatives.size(); ++k) {
     chosen += m.alternatives[k].chosen;
-    if (k) EXPECT_LE(m.alternatives[k - 1].localCost, m.alternatives[k].localCost);
+    if (k) {
+      EXPECT_LE(m.alternatives[k - 1].localCost, m.alternatives[k].localCost);
+    }
     EXPECT_GE(m.alternatives[k].localCost, m.alternatives[k].dataCost - 1e-9) << "smoothness terms are >= 0";
   }
   EXPECT_EQ(chosen, 1);
@@ -211,6 +215,8 @@ TEST_F(DemoDocument, InspectorListsTheChosenSetAndCheaperOrCloseAlternatives) {
   const int L = doc_->labels().size();
   const int label = f.solution.weights.labels[3];
   for (const auto& a : m.alternatives)
-    if (a.chosen) EXPECT_FLOAT_EQ(static_cast<float>(a.dataCost), costs->unary[3 * L + label]);
+    if (a.chosen) {
+      EXPECT_FLOAT_EQ(static_cast<float>(a.dataCost), costs->unary[3 * L + label]);
+    }
   EXPECT_FALSE(studio::inspectFeature(*doc_, 200, f.solution, &prev.solution, p, -1, nullptr).valid);
 }

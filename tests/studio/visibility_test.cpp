@@ -47,8 +47,8 @@ int count(const std::vector<char>& v, int from, int to) {
 TEST(Visibility, APlaneInFrontHidesThePlaneBehindIt) {
   render::Points3f p(0, 3);
   std::vector<uint32_t> tris;
-  addGrid(p, tris, 10, -4, -4, 8, 0.0f);   // back plane, 121 vertices
-  addGrid(p, tris, 10, -2, -2, 4, 2.0f);   // a smaller plane 2 units in front of its middle
+  addGrid(p, tris, 10, -4, -4, 8, 0.0f);  // back plane, 121 vertices
+  addGrid(p, tris, 10, -2, -2, 4, 2.0f);  // a smaller plane 2 units in front of its middle
   const render::Points3f normals = render::vertexNormals(p, tris);
   const std::vector<char> vis = studio::visibleVertices(p, normals, tris, frontCamera(), 800, 600);
   EXPECT_EQ(count(vis, 121, 242), 121) << "the front plane is all visible";
@@ -68,9 +68,9 @@ TEST(Visibility, APlaneInFrontHidesThePlaneBehindIt) {
 TEST(Visibility, OutsideTheFrustumAndFacingAwayAreNotVisible) {
   render::Points3f p(0, 3);
   std::vector<uint32_t> tris;
-  addGrid(p, tris, 4, -1, -1, 2, 0.0f);          // 25 vertices in view, facing the camera
-  addGrid(p, tris, 4, 40, -1, 2, 0.0f);          // 25 far to the side: outside the frustum
-  addGrid(p, tris, 4, 3, -1, 2, 0.0f, false);    // 25 facing away from the camera
+  addGrid(p, tris, 4, -1, -1, 2, 0.0f);        // 25 vertices in view, facing the camera
+  addGrid(p, tris, 4, 40, -1, 2, 0.0f);        // 25 far to the side: outside the frustum
+  addGrid(p, tris, 4, 3, -1, 2, 0.0f, false);  // 25 facing away from the camera
   const render::Points3f normals = render::vertexNormals(p, tris);
   const render::OrbitCamera cam = frontCamera();
   const std::vector<char> vis = studio::visibleVertices(p, normals, tris, cam, 800, 600);

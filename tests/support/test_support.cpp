@@ -12,8 +12,8 @@ namespace blendmap::test {
 
 TempDir::TempDir(const std::string& tag) {
   std::random_device rd;
-  path_ = std::filesystem::temp_directory_path() /
-          (tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+  path_ =
+      std::filesystem::temp_directory_path() / (tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
   std::filesystem::create_directories(path_);
 }
 
@@ -35,7 +35,9 @@ CommandResult runCommand(const std::string& command) {
   return r;
 }
 
-CommandResult runCli(const std::string& args) { return runCommand(std::string("'") + BLENDMAP_CLI + "' " + args); }
+CommandResult runCli(const std::string& args) {
+  return runCommand(std::string("'") + BLENDMAP_CLI + "' " + args);
+}
 
 std::string sharedDataDir() {
   // ../shared/data beside the project's root, unless BLENDMAP_SHARED_DATA points elsewhere (a clone in another
@@ -47,7 +49,9 @@ std::string sharedDataDir() {
   return "";
 }
 
-std::string sourceDir() { return BLENDMAP_SOURCE_DIR; }
+std::string sourceDir() {
+  return BLENDMAP_SOURCE_DIR;
+}
 
 std::vector<std::string> listFiles(const std::filesystem::path& dir) {
   std::vector<std::string> out;

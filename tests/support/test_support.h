@@ -13,7 +13,9 @@ class TempDir {
   explicit TempDir(const std::string& tag = "blendmap-test");
   ~TempDir();
   const std::filesystem::path& path() const { return path_; }
-  std::string str(const std::string& child = "") const { return child.empty() ? path_.string() : (path_ / child).string(); }
+  std::string str(const std::string& child = "") const {
+    return child.empty() ? path_.string() : (path_ / child).string();
+  }
 
  private:
   std::filesystem::path path_;
