@@ -39,6 +39,10 @@ void declareSolveOptions(Args& a) {
       .option("neutral-frame", "N", "frame number of the neutral frame used for alignment", "first frame")
       .option("stable", "M1,M2,...", "markers used to remove head motion", "the markers poses move least")
       .option("no-stabilize", "", "do not remove head motion")
+      .option("compensate", "R",
+              "expression-compensated stabilisation: R rounds of a global expression fit and a rigid refit on all "
+              "markers after the stable-marker fit (0: stable markers only, method.md)",
+              "0")
       .option("displacement", "rig|take",
               "targets relative to the rig neutral (method.md) or to the take's neutral frame", "rig")
       .option("holdout", "K", "hide every K-th marker from the solve and report held-out marker RMS", "off")
@@ -93,6 +97,7 @@ void readSolveOptions(Args& a, core::RetargetJob& job) {
       if (!s.empty()) job.setup.alignment.stableMarkers.push_back(s);
   }
   job.setup.alignment.stabilize = !a.has("no-stabilize");
+  job.setup.alignment.expressionRounds = static_cast<int>(a.integer("compensate", 0, 0, 20));
   const std::string d = a.str("displacement", "rig");
   if (d == "rig")
     job.setup.alignment.reference = core::DisplacementReference::RigNeutral;

@@ -36,6 +36,16 @@ struct AlignmentOptions {
   bool stabilize = true;
   /// Rigid fits drop stable markers whose residual exceeds this multiple of the median residual, then refit.
   double outlierFactor = 3.0;
+  /// Expression-compensated stabilisation: after the stable-marker fit, this many rounds of (a) a global bounded
+  /// least-squares fit of every pose weight in [0, 1] to all markers, (b) a rigid refit of all markers onto where that
+  /// expression puts them. Each round lowers the joint residual of head pose and expression. Why: no marker on a
+  /// face is truly stable (ICT-FaceKit's least-moving sampled markers still move 0.5-1 mm under some pose), and the
+  /// stable-marker fit absorbs that motion into the head pose, an error every solver then inherits (on a noise-free
+  /// ICT take it alone leaves a global solve at 0.10 of the do-nothing error; compensated: 0.00). 0 = off (method.md's
+  /// stable-marker fit only).
+  int expressionRounds = 0;
+  /// At most this many markers (an even subsample) take part in the compensation's fits (dense takes).
+  int expressionMaxMarkers = 400;
   /// What the target displacement is measured from.
   DisplacementReference reference = DisplacementReference::RigNeutral;
   /// Take marker indices that take no part in any fit (held-out markers): they are aligned and measured only.
@@ -51,6 +61,8 @@ struct Alignment {
   std::vector<int> stableMarkers;             ///< take marker indices used for stabilisation
   std::vector<Eigen::Isometry3d> headMotion;  ///< per frame: the rigid transform that was removed
   std::vector<double> stableRms;              ///< per frame: RMS residual of the rigid fit on stable markers, rig units
+  /// per frame, with expressionRounds > 0: RMS residual of all compensation markers after the last round, rig units
+  std::vector<double> compensatedRms;
   int framesWithoutStableFit = 0;             ///< frames where too few stable markers were present (previous pose kept)
   std::vector<Eigen::MatrixXd> aligned;       ///< per frame, #M by 3 marker positions in rig space (NaN = missing)
   std::vector<Eigen::MatrixXd> displacement;  ///< per frame, #M by 3 target displacements r (NaN = missing)

@@ -152,6 +152,12 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   for (int mk : a.stableMarkers) stable.push(r.take().markerNames[mk]);
   align.set("stable_markers", stable);
   align.set("frames_without_stable_fit", a.framesWithoutStableFit);
+  align.set("expression_rounds", r.setup().alignment.expressionRounds);
+  if (!a.compensatedRms.empty()) {
+    double sum = 0;
+    for (double v : a.compensatedRms) sum += v;
+    align.set("compensated_rms_mean", sum / static_cast<double>(a.compensatedRms.size()));
+  }
   j.set("alignment", align);
   if (s.params.solver == SolverKind::Bp) {
     Json bp = Json::object();

@@ -38,14 +38,15 @@ struct AlignScene {
   Take take;
 };
 
-AlignScene makeAlignScene(int frames, uint32_t seed) {
+// `blockMotion` scales the poses over the "stable" block (0: it never moves, as the forehead of an ideal rig).
+AlignScene makeAlignScene(int frames, uint32_t seed, double blockMotion = 0.0) {
   AlignScene s;
   s.options.seed = seed;
   s.rig = test::makeGridRig(s.options);
   // A block of the face never moves (the forehead): rows 14.. and columns ..6. Its markers are the stable ones.
   for (auto& d : s.rig.deltas)
     for (int r = 14; r < s.options.rows; ++r)
-      for (int c = 0; c <= 6; ++c) d.row(test::gridVertex(s.options, r, c)).setZero();
+      for (int c = 0; c <= 6; ++c) d.row(test::gridVertex(s.options, r, c)) *= blockMotion;
   Rng rng(seed);
   for (int r : {1, 4, 7, 10, 13})
     for (int c : {2, 6, 10, 14, 17}) s.markerVertices.push_back(test::gridVertex(s.options, r, c));
@@ -182,6 +183,49 @@ TEST(Alignment, DegenerateNeutralFramesAreErrors) {
   Take line = s.take;  // all present markers on one line
   for (int m = 0; m < line.numMarkers(); ++m) line.positions[0].row(m) = Eigen::RowVector3d(m, 2.0 * m, -m);
   EXPECT_THROW(alignTake(line, s.rig, s.markerVertices), Error);
+}
+
+TEST(Alignment, ExpressionCompensationRemovesWhatStableMarkersMoved) {
+  // The "stable" block moves a little under the poses, as every marker on a real face does: the stable-marker fit
+  // takes that motion for head motion. Compensation (a global expression fit alternated with a rigid refit on all
+  // markers) must remove most of the resulting error, more with more rounds, and change nothing on an exact scene.
+  auto displacementError = [](const AlignScene& s, const Alignment& a) {
+    double sum = 0;
+    int n = 0;
+    for (int f = 0; f < s.take.numFrames(); ++f)
+      for (int m = 0; m < s.take.numMarkers(); ++m) {
+        const Eigen::RowVector3d r = s.rigSpace[f].row(m) - s.rig.neutral.row(s.markerVertices[m]);
+        sum += (a.displacement[f].row(m) - r).squaredNorm();
+        ++n;
+      }
+    return std::sqrt(sum / n);
+  };
+  const AlignScene moving = makeAlignScene(25, 8, 0.2);
+  AlignmentOptions o;
+  const double plain = displacementError(moving, alignTake(moving.take, moving.rig, moving.markerVertices, o));
+  o.expressionRounds = 3;
+  const Alignment three = alignTake(moving.take, moving.rig, moving.markerVertices, o);
+  const double few = displacementError(moving, three);
+  o.expressionRounds = 30;
+  const double many = displacementError(moving, alignTake(moving.take, moving.rig, moving.markerVertices, o));
+  EXPECT_GT(plain, 1e-3) << "the scene must give the stable-marker fit something to get wrong";
+  EXPECT_LT(few, plain);
+  EXPECT_LT(many, few);
+  EXPECT_LT(many, 0.2 * plain);
+  ASSERT_EQ(three.compensatedRms.size(), static_cast<size_t>(moving.take.numFrames()));
+  // Head motion recorded is the whole transform removed: applying its inverse to the capture gives the aligned markers.
+  for (int f = 0; f < moving.take.numFrames(); ++f) {
+    const Eigen::Isometry3d removed = three.headMotion[f].inverse();
+    for (int m = 0; m < moving.take.numMarkers(); ++m) {
+      const Eigen::Vector3d x =
+          three.scale * three.rotation * moving.take.positions[f].row(m).transpose() + three.translation;
+      EXPECT_LT((removed * x - three.aligned[f].row(m).transpose()).norm(), 1e-9) << f << " " << m;
+    }
+  }
+  // A scene whose stable markers really are stable is recovered exactly with or without compensation.
+  const AlignScene exact = makeAlignScene(10, 9);
+  o.expressionRounds = 5;
+  EXPECT_LT(displacementError(exact, alignTake(exact.take, exact.rig, exact.markerVertices, o)), 1e-6);
 }
 
 }  // namespace
