@@ -219,6 +219,19 @@ void BM_UnaryFrame(benchmark::State& state) {
   }
   results().note("bytes_per_cached_frame_100_markers", static_cast<double>(r.frameCosts(f)->bytes()));
 }
+// The engine's own path (Retargeter::frameCosts: gather the frame's displacements, project, allocate, compute) over
+// every frame of the take, one thread, nothing cached: what `retarget` reports as unary time, without threads.
+void BM_UnaryThroughRetargeter(benchmark::State& state) {
+  BenchData& b = benchData();
+  core::RetargetSetup setup;
+  setup.unaryCacheBytes = 0;  // every frame computed afresh
+  setup.threads = 1;
+  core::Retargeter r(b.rig, b.take100.take, b.take100.map.vertices, setup);
+  const int nf = benchFrames();
+  for (auto _ : state)
+    for (int f = 0; f < nf; ++f) benchmark::DoNotOptimize(r.frameCosts(f)->unary.data());
+  state.counters["frames"] = nf;
+}
 void BM_UnaryKernelOnly(benchmark::State& state) {
   core::Retargeter& r = *benchData().retargeter100;
   const core::PatchCostModel& model = r.costs();
@@ -241,6 +254,7 @@ BENCHMARK(BM_BpIterationFastNoSkip)->Unit(benchmark::kMillisecond)->Repetitions(
 BENCHMARK(BM_BpIterationFastScalar)->Unit(benchmark::kMillisecond)->Repetitions(3);
 BENCHMARK(BM_BpIterationTextbook)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 BENCHMARK(BM_UnaryFrame)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_UnaryThroughRetargeter)->Unit(benchmark::kMillisecond)->Repetitions(3);
 BENCHMARK(BM_UnaryKernelOnly)->Unit(benchmark::kMillisecond)->Repetitions(5);
 
 }  // namespace

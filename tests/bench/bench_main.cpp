@@ -151,6 +151,9 @@ void printSummary(const std::string& loadBefore) {
                   R.medianCpuMs("BM_BpIterationTextbook") / R.medianCpuMs(fast));
   line("unary costs of one frame (projection + all labels)", "BM_UnaryFrame", 1.0, "ms");
   line("unary label kernel alone, one frame", "BM_UnaryKernelOnly", 1.0, "ms");
+  if (R.has("BM_UnaryThroughRetargeter"))
+    line("unary costs through Retargeter::frameCosts, per frame of the take", "BM_UnaryThroughRetargeter",
+         R.medianCounter("BM_UnaryThroughRetargeter", "frames"), "ms");
   if (R.has("BM_DenseFrame")) {
     const double frames = R.medianCounter("BM_DenseFrame", "frames");
     line("dense (9,409 features, mesh edges), 2 threads: per frame", "BM_DenseFrame", frames * 1000.0, "s ");
