@@ -704,6 +704,9 @@ render::DrawStyle StudioApp::style(int i) const {
 
 bool StudioApp::settled() const {
   if (!doc_ || !scheduler_ || loading() || rebuilding()) return false;
+  // The timeline and take metrics are refreshed at most five times a second while the worker runs; a screenshot
+  // waits until they show what the scheduler has, so the progress text and the timeline agree.
+  if (modelRevision_ != scheduler_->revision()) return false;
   const int f = playback_.frame;
   if (!scheduler_->solvedThrough(false, f)) return false;
   if (view_.mode != ui::ViewMode::Bp && !scheduler_->solvedThrough(true, f)) return false;
