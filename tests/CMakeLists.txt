@@ -1,17 +1,21 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One binary for the library's suites: every tests/core/*_test.cpp.
-file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
-add_executable(blendmap_core_tests ${CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp
+# What every suite shares (support/): temporary folders, running the CLI, finding ../shared/data, small rigs.
+add_library(blendmap_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/tiny_rig.cpp)
-target_include_directories(blendmap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blendmap_core_tests PRIVATE blendmap::core GTest::gtest GTest::gtest_main)
+target_include_directories(blendmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blendmap_test_support PUBLIC blendmap::core)
 # Tests find the real data and the built CLI through these.
-target_compile_definitions(blendmap_core_tests PRIVATE
+target_compile_definitions(blendmap_test_support PRIVATE
   BLENDMAP_SHARED_DATA="${BLENDMAP_ROOT}/../shared/data"
   BLENDMAP_CLI="$<TARGET_FILE:blendmap>"
   BLENDMAP_SOURCE_DIR="${BLENDMAP_ROOT}")
+
+# One binary for the library's suites: every tests/core/*_test.cpp.
+file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
+add_executable(blendmap_core_tests ${CORE_TESTS})
+target_link_libraries(blendmap_core_tests PRIVATE blendmap_test_support GTest::gtest GTest::gtest_main)
 add_dependencies(blendmap_core_tests blendmap)
 gtest_discover_tests(blendmap_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 

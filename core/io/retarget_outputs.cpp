@@ -159,28 +159,25 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
     align.set("compensated_rms_mean", sum / static_cast<double>(a.compensatedRms.size()));
   }
   j.set("alignment", align);
+  double meanSweeps = 0.0, convergedFraction = 0.0;
+  for (const auto& f : s.frames) meanSweeps += f.stats.sweeps, convergedFraction += f.stats.converged;
+  if (nf) meanSweeps /= nf, convergedFraction /= nf;
   if (s.params.solver == SolverKind::Bp) {
     Json bp = Json::object();
-    double sweeps = 0;
-    int converged = 0;
-    for (const auto& f : s.frames) sweeps += f.stats.sweeps, converged += f.stats.converged;
     bp.set("max_sweeps", s.params.bp.maxSweeps);
     bp.set("tolerance", s.params.bp.tolerance);
     bp.set("damping", s.params.bp.damping);
-    bp.set("mean_sweeps", nf ? sweeps / nf : 0.0);
-    bp.set("converged_fraction", nf ? static_cast<double>(converged) / nf : 0.0);
+    bp.set("mean_sweeps", meanSweeps);
+    bp.set("converged_fraction", convergedFraction);
     j.set("bp", bp);
   }
   if (s.params.solver == SolverKind::Global) {
     Json g = Json::object();
-    double iterations = 0;
-    int converged = 0;
-    for (const auto& f : s.frames) iterations += f.stats.sweeps, converged += f.stats.converged;
     g.set("temporal", s.params.global.temporal);
     g.set("lower", s.params.global.lower);
     g.set("upper", s.params.global.upper);
-    g.set("mean_iterations", nf ? iterations / nf : 0.0);
-    g.set("converged_fraction", nf ? static_cast<double>(converged) / nf : 0.0);
+    g.set("mean_iterations", meanSweeps);  // the solvers' per-frame iteration count (QP iterations for global)
+    g.set("converged_fraction", convergedFraction);
     j.set("global", g);
   }
   Json perFrame = Json::array();

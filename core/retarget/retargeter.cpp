@@ -101,7 +101,7 @@ int Retargeter::threadCount() const {
 
 std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame) {
   // One frame of a large feature set is worth splitting over features (precompute splits over frames instead).
-  return frameCosts(frame, numFeatures() >= 2000 ? threadCount() : 1);
+  return frameCosts(frame, numFeatures() >= kAutoThreadFeatures ? threadCount() : 1);
 }
 
 std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads) {

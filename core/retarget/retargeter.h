@@ -134,7 +134,8 @@ class Retargeter {
   Eigen::MatrixXd targetPositions(int frame) const;
 
   /// The frame's projection and unary costs, computed on first use (over `setup.threads` threads when there are
-  /// 2,000 features or more) and cached; a cached frame becomes the most recently used. Thread-safe.
+  /// kAutoThreadFeatures features or more, as BP does) and cached; a cached frame becomes the most recently used.
+  /// Thread-safe.
   std::shared_ptr<const FrameCosts> frameCosts(int frame);
   /// Whether a frame's costs are in the cache now.
   bool isCached(int frame) const;

@@ -122,24 +122,10 @@ struct BpSolver::Pool {
 };
 
 BpSolver::BpSolver(const LabelSet& labels, const FeatureGraph& graph, const BpOptions& options)
-    : labels_(labels), graph_(graph), options_(options), layout_(labels) {
+    : labels_(labels), graph_(graph), options_(options), layout_(labels), edges_(graph) {
   const int nf = graph.numFeatures();
-  offset_.assign(nf + 1, 0);
-  for (int i = 0; i < nf; ++i) offset_[i + 1] = offset_[i] + static_cast<int>(graph.neighbours[i].size());
-  target_.resize(offset_[nf]);
-  reverse_.resize(offset_[nf]);
-  for (int i = 0; i < nf; ++i)
-    for (int k = 0; k < static_cast<int>(graph.neighbours[i].size()); ++k)
-      target_[offset_[i] + k] = graph.neighbours[i][k];
-  for (int i = 0; i < nf; ++i)
-    for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
-      const int j = target_[e];
-      const auto& nj = graph.neighbours[j];
-      const int k = static_cast<int>(std::lower_bound(nj.begin(), nj.end(), i) - nj.begin());
-      reverse_[e] = offset_[j] + k;
-    }
   stride_ = static_cast<size_t>(layout_.size());
-  messages_.assign(target_.size() * stride_, 0.0f);
+  messages_.assign(edges_.target.size() * stride_, 0.0f);
   theta_.assign(static_cast<size_t>(nf) * stride_, kInf);
   const size_t L = static_cast<size_t>(labels.size());
   work_.belief.resize(stride_);
@@ -150,12 +136,12 @@ BpSolver::BpSolver(const LabelSet& labels, const FeatureGraph& graph, const BpOp
   work_.A.resize(static_cast<size_t>(labels.numPoses()));
   sweepDependencies(graph, true, forwardPredecessors_, forwardSuccessorStart_, forwardSuccessors_);
   sweepDependencies(graph, false, backwardPredecessors_, backwardSuccessorStart_, backwardSuccessors_);
-  dirty_ = std::make_unique<std::atomic<uint8_t>[]>(target_.size());
+  dirty_ = std::make_unique<std::atomic<uint8_t>[]>(edges_.target.size());
   markAllDirty();
 }
 
 void BpSolver::markAllDirty() {
-  for (size_t e = 0; e < target_.size(); ++e) dirty_[e].store(1, std::memory_order_relaxed);
+  for (size_t e = 0; e < edges_.target.size(); ++e) dirty_[e].store(1, std::memory_order_relaxed);
 }
 
 BpSolver::~BpSolver() = default;
@@ -199,19 +185,20 @@ void BpSolver::setMessages(const std::vector<float>& m) {
 
 void BpSolver::beliefLanes(int i, float* out) const {
   const float* theta = theta_.data() + static_cast<size_t>(i) * stride_;
-  const int deg = offset_[i + 1] - offset_[i];
+  const int deg = edges_.offset[i + 1] - edges_.offset[i];
   if (options_.simd) {
     constexpr int kStack = 64;
     const float* stack[kStack];
     std::vector<const float*> heap;
     const float** in = deg <= kStack ? stack : (heap.resize(deg), heap.data());
-    for (int k = 0; k < deg; ++k) in[k] = messages_.data() + static_cast<size_t>(reverse_[offset_[i] + k]) * stride_;
+    for (int k = 0; k < deg; ++k)
+      in[k] = messages_.data() + static_cast<size_t>(edges_.reverse[edges_.offset[i] + k]) * stride_;
     simd::kernels().sumBeliefs(theta, in, deg, static_cast<int>(stride_), out);
     return;
   }
   std::copy(theta, theta + stride_, out);
-  for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
-    const float* in = messages_.data() + static_cast<size_t>(reverse_[e]) * stride_;
+  for (int e = edges_.offset[i]; e < edges_.offset[i + 1]; ++e) {
+    const float* in = messages_.data() + static_cast<size_t>(edges_.reverse[e]) * stride_;
     for (size_t l = 0; l < stride_; ++l) out[l] += in[l];
   }
 }
@@ -223,31 +210,32 @@ void BpSolver::beliefs(int i, float* out) const {
 }
 
 void BpSolver::sendMessages(int i, float ks, double& change, Workspace& w) {
-  if (offset_[i] == offset_[i + 1]) return;
+  if (edges_.offset[i] == edges_.offset[i + 1]) return;
   const float lambda = static_cast<float>(options_.damping);
   float worst = 0.0f;
   if (options_.simd && options_.fastMessages && lambda == 0.0f) {
     // Only messages whose inputs changed since they were last sent: any other one would come out bitwise the same.
     const bool skip = options_.skipUnchanged;
     bool any = !skip;
-    for (int e = offset_[i]; e < offset_[i + 1] && !any; ++e) any = dirty_[e].load(std::memory_order_relaxed);
+    for (int e = edges_.offset[i]; e < edges_.offset[i + 1] && !any; ++e)
+      any = dirty_[e].load(std::memory_order_relaxed);
     if (!any) return;
     beliefLanes(i, w.belief.data());
     // The fused kernel: h, A, the message, its normalisation and the change, in the circulant layout.
     const simd::Kernels& k = simd::kernels();
     const simd::CirculantShape shape = layout_.shape();
-    for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
+    for (int e = edges_.offset[i]; e < edges_.offset[i + 1]; ++e) {
       if (skip && !dirty_[e].load(std::memory_order_relaxed)) continue;
       dirty_[e].store(0, std::memory_order_relaxed);
       ++w.sent;
-      const float* in = messages_.data() + static_cast<size_t>(reverse_[e]) * stride_;
+      const float* in = messages_.data() + static_cast<size_t>(edges_.reverse[e]) * stride_;
       const float c = k.sendMessage(shape, w.belief.data(), in, ks, messages_.data() + static_cast<size_t>(e) * stride_,
                                     w.scratch.data());
       if (c > 0.0f) {
         // m_ij changed: every message j sends has a new input, the one back to i too (h = belief - m_ij is not
         // bitwise the sum without m_ij).
-        const int j = target_[e];
-        for (int f = offset_[j]; f < offset_[j + 1]; ++f) dirty_[f].store(1, std::memory_order_relaxed);
+        const int j = edges_.target[e];
+        for (int f = edges_.offset[j]; f < edges_.offset[j + 1]; ++f) dirty_[f].store(1, std::memory_order_relaxed);
       }
       worst = std::max(worst, c);
     }
@@ -259,9 +247,9 @@ void BpSolver::sendMessages(int i, float ks, double& change, Workspace& w) {
   const size_t L = static_cast<size_t>(labels_.size());
   std::vector<float> belief(L);
   layout_.scatter(w.belief.data(), belief.data());
-  for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
+  for (int e = edges_.offset[i]; e < edges_.offset[i + 1]; ++e) {
     ++w.sent;
-    const float* inLanes = messages_.data() + static_cast<size_t>(reverse_[e]) * stride_;
+    const float* inLanes = messages_.data() + static_cast<size_t>(edges_.reverse[e]) * stride_;
     float* outLanes = messages_.data() + static_cast<size_t>(e) * stride_;
     float* h = w.h.data();
     float* m = w.m.data();

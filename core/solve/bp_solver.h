@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/cost/label_set.h"
+#include "core/graph/directed_edges.h"
 #include "core/graph/feature_graph.h"
 #include "core/solve/bp_layout.h"
 #include "core/solve/visitor.h"
@@ -80,7 +81,7 @@ class BpSolver {
   const BpOptions& options() const { return options_; }
   void setOptions(const BpOptions& o) { options_ = o; }
   /// Number of directed messages (2 |E|).
-  int numMessages() const { return static_cast<int>(target_.size()); }
+  int numMessages() const { return edges_.size(); }
   const BpLayout& layout() const { return layout_; }
   /// Bytes held: messages, theta and the per-thread buffers.
   size_t memoryBytes() const;
@@ -108,9 +109,7 @@ class BpSolver {
   BpOptions options_;
   BpLayout layout_;
   size_t stride_ = 0;            ///< floats per message / theta / belief: layout_.size()
-  std::vector<int> offset_;      ///< outgoing edges of i: offset_[i] .. offset_[i+1]
-  std::vector<int> target_;      ///< head of each directed edge
-  std::vector<int> reverse_;     ///< the opposite directed edge
+  DirectedEdges edges_;          ///< the graph's directed edges, one message each
   std::vector<float> messages_;  ///< 2|E| by stride_
   std::vector<float> theta_;     ///< F by stride_, unary + temporal of the last frame (+inf on padding)
   Workspace work_;

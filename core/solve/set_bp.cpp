@@ -71,42 +71,28 @@ float naiveSetMessage(int k, const uint64_t* from, const float* h, int nFrom, co
   return mmin;
 }
 
-SetBpSolver::SetBpSolver(const FeatureGraph& graph, const BpOptions& options) : graph_(graph), options_(options) {
-  const int nf = graph.numFeatures();
-  offset_.assign(nf + 1, 0);
-  for (int i = 0; i < nf; ++i) offset_[i + 1] = offset_[i] + static_cast<int>(graph.neighbours[i].size());
-  target_.resize(offset_[nf]);
-  reverse_.resize(offset_[nf]);
-  for (int i = 0; i < nf; ++i)
-    for (int q = 0; q < static_cast<int>(graph.neighbours[i].size()); ++q)
-      target_[offset_[i] + q] = graph.neighbours[i][q];
-  for (int i = 0; i < nf; ++i)
-    for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
-      const int j = target_[e];
-      const auto& nj = graph.neighbours[j];
-      reverse_[e] = offset_[j] + static_cast<int>(std::lower_bound(nj.begin(), nj.end(), i) - nj.begin());
-    }
-}
+SetBpSolver::SetBpSolver(const FeatureGraph& graph, const BpOptions& options)
+    : graph_(graph), options_(options), edges_(graph) {}
 
 void SetBpSolver::beliefs(int i, float* out) const {
   const int K = space_->size(i);
   const float* th = theta_.data() + space_->offsets[i];
   std::copy(th, th + K, out);
-  for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
-    const float* in = messages_.data() + msgOffset_[reverse_[e]];
+  for (int e = edges_.offset[i]; e < edges_.offset[i + 1]; ++e) {
+    const float* in = messages_.data() + msgOffset_[edges_.reverse[e]];
     for (int q = 0; q < K; ++q) out[q] += in[q];
   }
 }
 
 void SetBpSolver::sendMessages(int i, float ks, double& change) {
-  if (offset_[i] == offset_[i + 1]) return;
+  if (edges_.offset[i] == edges_.offset[i + 1]) return;
   const int K = space_->size(i);
   beliefs(i, belief_.data());
   const float lambda = static_cast<float>(options_.damping);
   const uint64_t* from = space_->masks.data() + space_->offsets[i];
-  for (int e = offset_[i]; e < offset_[i + 1]; ++e) {
-    const int j = target_[e];
-    const float* in = messages_.data() + msgOffset_[reverse_[e]];
+  for (int e = edges_.offset[i]; e < edges_.offset[i + 1]; ++e) {
+    const int j = edges_.target[e];
+    const float* in = messages_.data() + msgOffset_[edges_.reverse[e]];
     for (int q = 0; q < K; ++q) h_[q] = belief_[q] - in[q];
     const int Kj = space_->size(j);
     const uint64_t* to = space_->masks.data() + space_->offsets[j];
@@ -143,12 +129,12 @@ BpFrameStats SetBpSolver::solveFrame(const SetLabelSpace& space, const float* un
       for (int q = space.offsets[i]; q < space.offsets[i + 1]; ++q)
         theta_[q] += static_cast<float>(kt) * static_cast<float>(setDistance(space.k, space.masks[q], previous[i]));
     }
-  msgOffset_.resize(target_.size());
+  msgOffset_.resize(edges_.target.size());
   size_t at = 0;
   int maxK = 1;
-  for (size_t e = 0; e < target_.size(); ++e) {
+  for (size_t e = 0; e < edges_.target.size(); ++e) {
     msgOffset_[e] = at;
-    at += static_cast<size_t>(space.size(target_[e]));
+    at += static_cast<size_t>(space.size(edges_.target[e]));
   }
   for (int i = 0; i < nf; ++i) maxK = std::max(maxK, space.size(i));
   messages_.assign(at, 0.0f);

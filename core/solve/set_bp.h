@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/graph/directed_edges.h"
 #include "core/graph/feature_graph.h"
 #include "core/solve/bp_solver.h"
 
@@ -66,7 +67,7 @@ class SetBpSolver {
   const FeatureGraph& graph_;
   BpOptions options_;
   const SetLabelSpace* space_ = nullptr;
-  std::vector<int> offset_, target_, reverse_;
+  DirectedEdges edges_;            ///< the graph's directed edges, one message each
   std::vector<size_t> msgOffset_;  ///< start of each directed edge's message (length = the target's list size)
   std::vector<float> messages_, theta_, belief_, h_, m_;
   SubsetTable table_;

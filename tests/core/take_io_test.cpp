@@ -16,12 +16,6 @@
 namespace blendmap::core {
 namespace {
 
-std::string write(const test::TempDir& dir, const std::string& name, const std::string& text) {
-  const std::string path = dir.str(name);
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
 std::string csvError(const std::string& path) {
   try {
     readTakeCsv(path);
@@ -33,13 +27,13 @@ std::string csvError(const std::string& path) {
 
 TEST(TakeCsv, HeaderInAnyColumnOrder) {
   test::TempDir dir("csv");
-  const std::string path = write(dir, "t.csv",
-                                 "# fps: 120\n"
-                                 "Z, extra ,Marker,y,FRAME,x\n"
-                                 "3,ignored,nose,2,10,1\n"
-                                 "6,ignored,chin,5,10,4\n"
-                                 "9,ignored,nose,8,11,7\n"
-                                 "12,ignored,chin,11,11,10\n");
+  const std::string path = dir.write("t.csv",
+                                     "# fps: 120\n"
+                                     "Z, extra ,Marker,y,FRAME,x\n"
+                                     "3,ignored,nose,2,10,1\n"
+                                     "6,ignored,chin,5,10,4\n"
+                                     "9,ignored,nose,8,11,7\n"
+                                     "12,ignored,chin,11,11,10\n");
   const Take t = readTakeCsv(path);
   EXPECT_EQ(t.fps, 120.0);
   ASSERT_EQ(t.numFrames(), 2);
@@ -57,12 +51,12 @@ TEST(TakeCsv, HeaderInAnyColumnOrder) {
 
 TEST(TakeCsv, MissingRowsAreMissingSamples) {
   test::TempDir dir("csvmiss");
-  const std::string path = write(dir, "t.csv",
-                                 "frame,marker,x,y,z\n"
-                                 "0,a,0,0,0\n0,b,1,1,1\n"
-                                 "1,a,0,0,1\n"               // b occluded on frame 1
-                                 "\n"                        // blank lines are fine
-                                 "3,b,2,2,2\n3,a,0,0,3\n");  // frame 2 has no row at all
+  const std::string path = dir.write("t.csv",
+                                     "frame,marker,x,y,z\n"
+                                     "0,a,0,0,0\n0,b,1,1,1\n"
+                                     "1,a,0,0,1\n"               // b occluded on frame 1
+                                     "\n"                        // blank lines are fine
+                                     "3,b,2,2,2\n3,a,0,0,3\n");  // frame 2 has no row at all
   const Take t = readTakeCsv(path);
   ASSERT_EQ(t.numFrames(), 4);
   EXPECT_EQ(t.frameNumbers, (std::vector<int>{0, 1, 2, 3}));
@@ -90,7 +84,7 @@ TEST(TakeCsv, BadValuesNameTheLine) {
       {"duplicate", "0,a,5,5,5\n"},
   };
   for (const Case& c : cases) {
-    const std::string path = write(dir, c.name + ".csv", head + c.row + "2,a,0,0,0\n2,b,0,0,0\n");
+    const std::string path = dir.write(c.name + ".csv", head + c.row + "2,a,0,0,0\n2,b,0,0,0\n");
     const std::string msg = csvError(path);
     EXPECT_NE(msg.find(path + ":4:"), std::string::npos) << c.name << ": " << msg;
   }
@@ -101,12 +95,12 @@ TEST(TakeCsv, EmptyTakesAreErrors) {
   for (const std::string& text :
        {std::string(""), std::string("# only a comment\n"), std::string("frame,marker,x,y,z\n"),
         std::string("frame,marker,x,y,z\n\n# nothing\n")}) {
-    const std::string path = write(dir, "e.csv", text);
+    const std::string path = dir.write("e.csv", text);
     const std::string msg = csvError(path);
     EXPECT_FALSE(msg.empty()) << "'" << text << "' was read";
     EXPECT_NE(msg.find(path), std::string::npos) << msg;
   }
-  const std::string noZ = write(dir, "noz.csv", "frame,marker,x,y\n0,a,0,0\n");
+  const std::string noZ = dir.write("noz.csv", "frame,marker,x,y\n0,a,0,0\n");
   EXPECT_NE(csvError(noZ).find("'z'"), std::string::npos) << csvError(noZ);
 }
 
@@ -195,7 +189,7 @@ TEST(TakeTrc, DamagedFilesNameTheLine) {
   std::string line = text.substr(last + 1);
   const size_t cut = line.find(
       '\t', line.find('\t', line.find('\t', line.find('\t', line.find('\t', line.find('\t') + 1) + 1) + 1) + 1) + 1);
-  const std::string damaged = write(dir, "cut.trc", text.substr(0, last + 1) + line.substr(0, cut) + "\n");
+  const std::string damaged = dir.write("cut.trc", text.substr(0, last + 1) + line.substr(0, cut) + "\n");
   try {
     readTakeTrc(damaged);
     FAIL() << "a truncated TRC row was read";

@@ -21,12 +21,6 @@ namespace {
 
 using test::TempDir;
 
-std::string writeFile(const TempDir& dir, const std::string& name, const std::string& text) {
-  const std::string path = dir.str(name);
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
 /// The message of the Error `f` throws, or "" when it does not throw.
 template <class F>
 std::string errorOf(F&& f) {
@@ -104,7 +98,7 @@ std::string twoMarkerScene() {
 
 TEST(TakeMaya, TwoMarkersWrappedKeyLists) {
   TempDir dir("maya-test");
-  const std::string path = writeFile(dir, "hand.ma", twoMarkerScene());
+  const std::string path = dir.write("hand.ma", twoMarkerScene());
   MayaTakeInfo info;
   Take t = readTakeMaya(path, {}, info);
   ASSERT_EQ(t.numMarkers(), 2);
@@ -130,8 +124,8 @@ TEST(TakeMaya, TwoMarkersWrappedKeyLists) {
 
 TEST(TakeMaya, LoadTakePicksTheReaderByExtensionOrHeader) {
   TempDir dir("maya-test");
-  const std::string ma = writeFile(dir, "hand.ma", twoMarkerScene());
-  const std::string other = writeFile(dir, "hand.scene", twoMarkerScene());
+  const std::string ma = dir.write("hand.ma", twoMarkerScene());
+  const std::string other = dir.write("hand.scene", twoMarkerScene());
   EXPECT_EQ(loadTake(ma).numMarkers(), 2);
   EXPECT_EQ(loadTake(other).numMarkers(), 2);
   const TakeReader* r = findTakeReader(other);
@@ -156,7 +150,7 @@ TEST(TakeMaya, NamingConventionStaticAxisAndUnits) {
       "\tsetAttr -s 3 \".ktv\";\n"
       "\tsetAttr \".ktv[0:2]\"  10 -1 11 -2 12 -3;\n";
   MayaTakeInfo info;
-  Take t = readTakeMaya(writeFile(dir, "n.ma", text), {}, info);
+  Take t = readTakeMaya(dir.write("n.ma", text), {}, info);
   ASSERT_EQ(t.numMarkers(), 1);
   EXPECT_EQ(t.markerNames[0], "dot");
   EXPECT_DOUBLE_EQ(t.fps, 30.0);
@@ -182,7 +176,7 @@ TEST(TakeMaya, ConnectionsWinOverNames) {
                            "createNode animCurveTL -n \"A_translateX\";\n"
                            "\tsetAttr \".ktv[0:1]\" 0 4 1 5;\n"
                            "connectAttr \"A_translateX.output\" \"B.translateX\";\n";
-  Take t = readTakeMaya(writeFile(dir, "c.ma", text));
+  Take t = readTakeMaya(dir.write("c.ma", text));
   ASSERT_EQ(t.numMarkers(), 1);
   EXPECT_EQ(t.markerNames[0], "B");
   EXPECT_DOUBLE_EQ(t.fps, 24.0);  // one key per film frame
@@ -211,7 +205,7 @@ TEST(TakeMaya, GapsAreMissingAndDifferingKeysAreResampled) {
                            "createNode animCurveTL -n \"r_translateZ\";\n"
                            "\tsetAttr \".ktv[0:2]\" 0 0 1.5 3 3 0;\n";
   MayaTakeInfo info;
-  Take t = readTakeMaya(writeFile(dir, "g.ma", text), {}, info);
+  Take t = readTakeMaya(dir.write("g.ma", text), {}, info);
   ASSERT_EQ(t.numFrames(), 4);
   EXPECT_DOUBLE_EQ(t.fps, 24.0);
   const int g = t.markerIndex("g"), r = t.markerIndex("r");
@@ -237,7 +231,7 @@ TEST(TakeMaya, MarkersWithDifferentRangesLeaveMissingSamples) {
                            "\tsetAttr \".ktv[0:2]\" 2 1 3 1 4 1;\n"
                            "createNode animCurveTL -n \"late_translateX\";\n"
                            "\tsetAttr \".ktv[0:1]\" 4 9 5 9;\n";
-  Take t = readTakeMaya(writeFile(dir, "r.ma", text));
+  Take t = readTakeMaya(dir.write("r.ma", text));
   ASSERT_EQ(t.numFrames(), 4);
   EXPECT_EQ(t.frameNumbers[0], 2);
   EXPECT_EQ(t.frameNumbers[3], 5);
@@ -259,7 +253,7 @@ TEST(TakeMaya, TruncatedInsideAKeyListNamesTheLine) {
   TempDir dir("maya-test");
   // Cut in the middle of Nose_translateY's second .ktv statement (which starts on line 27 of the scene).
   const std::string text = cutAfter(twoMarkerScene(), ".ktv[2:3]\" 0.8 12\n");
-  const std::string path = writeFile(dir, "cut.ma", text);
+  const std::string path = dir.write("cut.ma", text);
   int line = 1;
   for (char c : text.substr(0, text.find("setAttr \".ktv[2:3]\""))) line += c == '\n';
   const std::string msg = errorOf([&] { readTakeMaya(path); });
@@ -271,7 +265,7 @@ TEST(TakeMaya, TruncatedBetweenStatementsIsCaughtByTheKeyCount) {
   TempDir dir("maya-test");
   // The file ends right after Nose_translateY's first half of keys: 2 of the 4 declared keys.
   const std::string text = cutAfter(twoMarkerScene(), "0 10 0.4 11;\n");
-  const std::string path = writeFile(dir, "cut.ma", text);
+  const std::string path = dir.write("cut.ma", text);
   int line = 1;
   const size_t decl = text.find("setAttr -s 4", text.find("Nose_translateY"));
   for (char c : text.substr(0, decl)) line += c == '\n';
@@ -283,7 +277,7 @@ TEST(TakeMaya, TruncatedBetweenStatementsIsCaughtByTheKeyCount) {
 TEST(TakeMaya, TruncatedInsideAStringNamesTheLine) {
   TempDir dir("maya-test");
   const std::string text = cutAfter(twoMarkerScene(), "\"// a; script;");
-  const std::string path = writeFile(dir, "cut.ma", text);
+  const std::string path = dir.write("cut.ma", text);
   int line = 1;
   for (char c : text.substr(0, text.rfind('"'))) line += c == '\n';
   const std::string msg = errorOf([&] { readTakeMaya(path); });
@@ -317,7 +311,7 @@ TEST(TakeMaya, MalformedScenesFailWithFileAndLine) {
       {"no markers", "createNode transform -n \"m\";\n", 0, "no animated marker"},
   };
   for (const auto& c : cases) {
-    const std::string path = writeFile(dir, "bad.ma", std::string(kHeader) + c.body);
+    const std::string path = dir.write("bad.ma", std::string(kHeader) + c.body);
     const std::string msg = errorOf([&] { readTakeMaya(path); });
     ASSERT_FALSE(msg.empty()) << c.what << ": no error";
     const std::string where = c.line > 0 ? path + ":" + std::to_string(c.line) + ":" : path + ":";
@@ -328,11 +322,11 @@ TEST(TakeMaya, MalformedScenesFailWithFileAndLine) {
 
 TEST(TakeMaya, NotMayaAsciiOrEmpty) {
   TempDir dir("maya-test");
-  const std::string binary = writeFile(dir, "scene.ma", std::string("FOR4\0\0\0\x20Maya", 12));
+  const std::string binary = dir.write("scene.ma", std::string("FOR4\0\0\0\x20Maya", 12));
   const std::string msg = errorOf([&] { readTakeMaya(binary); });
   EXPECT_EQ(msg.rfind(binary + ":1:", 0), 0u) << msg;
   EXPECT_NE(msg.find("Maya ASCII"), std::string::npos) << msg;
-  const std::string empty = writeFile(dir, "empty.ma", "");
+  const std::string empty = dir.write("empty.ma", "");
   EXPECT_EQ(errorOf([&] { readTakeMaya(empty); }).rfind(empty + ":1:", 0), 0u);
   EXPECT_NE(errorOf([&] { readTakeMaya(dir.str("absent.ma")); }).find("not found"), std::string::npos);
 }

@@ -14,7 +14,8 @@ add_executable(blendmap_studio_tests
   ${CMAKE_CURRENT_SOURCE_DIR}/app_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/map_edit_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/visibility_test.cpp)
-target_link_libraries(blendmap_studio_tests PRIVATE blendmap::studio_logic GTest::gtest GTest::gtest_main)
+target_link_libraries(blendmap_studio_tests PRIVATE blendmap::studio_logic blendmap_test_support GTest::gtest
+                      GTest::gtest_main)
 gtest_discover_tests(blendmap_studio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(blendmap_studio_gui_tests ${CMAKE_CURRENT_SOURCE_DIR}/gui_test.cpp)

@@ -19,7 +19,7 @@ using studio::test::TempDir;
 
 TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
   TempDir tmp;
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   ASSERT_NE(app.document(), nullptr);
   EXPECT_TRUE(app.startupError().empty());
   app.update(0.0);
@@ -68,7 +68,7 @@ TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
 
 TEST(StudioApp, PlaybackFollowsTheClockAndDropsFrames) {
   TempDir tmp;
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   app.update(10.0);
   app.setFrame(0);
   app.togglePlay();
@@ -93,7 +93,7 @@ TEST(StudioApp, PlaybackFollowsTheClockAndDropsFrames) {
 
 TEST(StudioApp, ParameterChangesReSolveAndMarkTheSessionUnsaved) {
   TempDir tmp;
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   app.update(0.0);
   EXPECT_FALSE(app.model().unsaved);
   core::SolveParams p = app.editParams();
@@ -121,9 +121,9 @@ TEST(StudioApp, ParameterChangesReSolveAndMarkTheSessionUnsaved) {
 
 TEST(StudioApp, SessionsSaveAndReopenAndMovedFilesGiveAMessage) {
   TempDir tmp;
-  const std::string session = (tmp.path / "a.blendmap.json").string();
+  const std::string session = (tmp.path() / "a.blendmap.json").string();
   {
-    studio::StudioApp app(synchronousOptions(tmp.path));
+    studio::StudioApp app(synchronousOptions(tmp.path()));
     core::SolveParams p = app.editParams();
     p.kt = 0.7;
     app.setParams(p);
@@ -135,7 +135,7 @@ TEST(StudioApp, SessionsSaveAndReopenAndMovedFilesGiveAMessage) {
     EXPECT_EQ(app.model().sessionPath, session);
   }
   {
-    studio::StudioOptions o = synchronousOptions(tmp.path);
+    studio::StudioOptions o = synchronousOptions(tmp.path());
     o.sessionPath = session;
     studio::StudioApp app(o);
     app.update(0.0);
@@ -147,11 +147,11 @@ TEST(StudioApp, SessionsSaveAndReopenAndMovedFilesGiveAMessage) {
     EXPECT_TRUE(app.model().errorMessage.empty());
   }
   // A session whose files are gone: a clear message, the parameters applied, the open scene kept, no crash.
-  const std::string lost = (tmp.path / "lost.json").string();
+  const std::string lost = (tmp.path() / "lost.json").string();
   std::ofstream(lost) << R"({"format": "blendmap-studio session", "version": 1,
     "document": {"demo": false, "rig": "/nonexistent/ict", "take": "/nonexistent/take.csv"},
     "params": {"solver": "bp", "ks": 0.9, "kt": 0.1}})";
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   app.open(ui::FileKind::Session, lost);
   EXPECT_NE(app.model().errorMessage.find("not there"), std::string::npos) << app.model().errorMessage;
   EXPECT_NE(app.model().errorMessage.find("/nonexistent/ict"), std::string::npos);
@@ -159,7 +159,7 @@ TEST(StudioApp, SessionsSaveAndReopenAndMovedFilesGiveAMessage) {
   EXPECT_TRUE(app.document()->source.demo);
   EXPECT_DOUBLE_EQ(app.scheduler()->params().ks, 0.9);
   // At start-up the same session is a start-up error (headless runs exit with it) over the embedded default.
-  studio::StudioOptions o = synchronousOptions(tmp.path);
+  studio::StudioOptions o = synchronousOptions(tmp.path());
   o.sessionPath = lost;
   studio::StudioApp startup(o);
   EXPECT_NE(startup.startupError().find("not there"), std::string::npos);
@@ -173,9 +173,9 @@ TEST(StudioApp, SessionsSaveAndReopenAndMovedFilesGiveAMessage) {
 
 TEST(StudioApp, ExportWritesWhatTheCliWrites) {
   TempDir tmp;
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   app.update(0.0);
-  const fs::path out = tmp.path / "export-bp";
+  const fs::path out = tmp.path() / "export-bp";
   app.exportResult(core::SolverKind::Bp, out.string());
   for (int k = 0; k < 600 && (app.model().exporting || !fs::exists(out / "report.json")); ++k) {
     app.update(0.1 * k);
@@ -188,7 +188,7 @@ TEST(StudioApp, ExportWritesWhatTheCliWrites) {
 
 TEST(StudioApp, LegendCountsWhatTheViewportShows) {
   TempDir tmp;
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   app.setViewRects({{0, 0, 800, 600}});
   app.setFrame(400);
   app.update(0.0);

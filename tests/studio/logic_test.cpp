@@ -168,7 +168,7 @@ TEST(Shaders, AreEmbeddedAtBuildTime) {
 
 TEST(Session, RoundTripsAndFallsBackToRelativePaths) {
   TempDir tmp;
-  const fs::path project = tmp.path / "project";
+  const fs::path project = tmp.path() / "project";
   fs::create_directories(project / "rig");
   std::ofstream(project / "take.csv") << "frame,marker,x,y,z\n";
   std::ofstream(project / "map.csv") << "marker,vertex\n";
@@ -207,16 +207,16 @@ TEST(Session, RoundTripsAndFallsBackToRelativePaths) {
   EXPECT_TRUE(studio::missingFiles(r.source).empty());
 
   // The whole project folder moves: the relative paths find the files again.
-  const fs::path moved = tmp.path / "moved";
+  const fs::path moved = tmp.path() / "moved";
   fs::rename(project, moved);
   studio::Session m = studio::loadSessionFile((moved / "s.blendmap.json").string());
   EXPECT_EQ(fs::path(m.source.take), moved / "take.csv");
   EXPECT_TRUE(studio::missingFiles(m.source).empty());
 
   // Only the session moves: the files are reported missing, by kind and path.
-  fs::rename(moved / "s.blendmap.json", tmp.path / "alone.json");
+  fs::rename(moved / "s.blendmap.json", tmp.path() / "alone.json");
   fs::remove_all(moved);
-  studio::Session lost = studio::loadSessionFile((tmp.path / "alone.json").string());
+  studio::Session lost = studio::loadSessionFile((tmp.path() / "alone.json").string());
   const auto missing = studio::missingFiles(lost.source);
   ASSERT_EQ(missing.size(), 3u);
   EXPECT_EQ(missing[0].rfind("rig ", 0), 0u);
@@ -225,7 +225,7 @@ TEST(Session, RoundTripsAndFallsBackToRelativePaths) {
 
 TEST(Session, MalformedFilesAreErrorsNamingTheFile) {
   TempDir tmp;
-  const std::string bad = (tmp.path / "bad.json").string();
+  const std::string bad = (tmp.path() / "bad.json").string();
   std::ofstream(bad) << "{\"format\": \"something else\"}";
   try {
     studio::loadSessionFile(bad);
@@ -238,12 +238,12 @@ TEST(Session, MalformedFilesAreErrorsNamingTheFile) {
   EXPECT_THROW(studio::loadSessionFile(bad), core::Error);
   std::ofstream(bad) << "{ not json";
   EXPECT_THROW(studio::loadSessionFile(bad), core::Error);
-  EXPECT_THROW(studio::loadSessionFile((tmp.path / "absent.json").string()), core::Error);
+  EXPECT_THROW(studio::loadSessionFile((tmp.path() / "absent.json").string()), core::Error);
 }
 
 TEST(RecentFiles, MostRecentFirstWithoutDuplicatesAndPersisted) {
   TempDir tmp;
-  const std::string file = (tmp.path / "cfg" / "recent.json").string();
+  const std::string file = (tmp.path() / "cfg" / "recent.json").string();
   {
     studio::RecentFiles r(file, 3);
     r.add("/a");

@@ -65,7 +65,7 @@ TEST(MapEditHelpers, OverridesAreDroppedWhenTheyEqualTheFile) {
 
 TEST(MapEdit, RemapRebuildsWithTheNewVertexUndoesAndSavesARoundTrip) {
   TempDir tmp;
-  studio::StudioApp app(synchronousOptions(tmp.path));
+  studio::StudioApp app(synchronousOptions(tmp.path()));
   app.update(0.0);
   app.setViewRects({{0, 0, 800, 600}});
   studio::Document* d0 = app.document();
@@ -119,7 +119,7 @@ TEST(MapEdit, RemapRebuildsWithTheNewVertexUndoesAndSavesARoundTrip) {
   // Edit again and save: core's writer, read back by core's reader.
   app.remapMarker(m, newVertex);
   app.update(0.3);
-  const std::string path = (tmp.path / "edited_map.csv").string();
+  const std::string path = (tmp.path() / "edited_map.csv").string();
   app.saveMap(path);
   EXPECT_TRUE(app.model().errorMessage.empty()) << app.model().errorMessage;
   app.update(0.4);
@@ -135,7 +135,7 @@ TEST(MapEdit, RemapRebuildsWithTheNewVertexUndoesAndSavesARoundTrip) {
   std::string first;
   std::getline(in, first);
   EXPECT_EQ(first.rfind("# corrected in blendmap-studio", 0), 0u) << first;
-  for (const auto& e : fs::directory_iterator(tmp.path))
+  for (const auto& e : fs::directory_iterator(tmp.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "no staging file left behind";
 }
 
@@ -143,7 +143,7 @@ TEST(MapEdit, FilesSessionsAndTheSavedMapPath) {
   // The embedded default written out as files, so the map path is a real file.
   TempDir tmp;
   core::DemoScene scene = core::makeDemoScene();
-  const fs::path rig = tmp.path / "rig", takePath = tmp.path / "take.csv", mapPath = tmp.path / "map.csv";
+  const fs::path rig = tmp.path() / "rig", takePath = tmp.path() / "take.csv", mapPath = tmp.path() / "map.csv";
   core::saveRig(scene.rig, rig.string());
   core::writeTakeCsv(scene.take, takePath.string());
   core::MarkerMap map;
@@ -151,12 +151,12 @@ TEST(MapEdit, FilesSessionsAndTheSavedMapPath) {
     core::setMarkerVertex(map, scene.take.markerNames[k], scene.markerVertices[k], scene.rig.numVertices());
   core::saveMarkerMap(map, mapPath.string());
 
-  studio::StudioOptions o = synchronousOptions(tmp.path / "cfg");
+  studio::StudioOptions o = synchronousOptions(tmp.path() / "cfg");
   o.source.demo = false;
   o.source.rig = rig.string();
   o.source.take = takePath.string();
   o.source.map = mapPath.string();
-  const std::string session = (tmp.path / "s.blendmap.json").string();
+  const std::string session = (tmp.path() / "s.blendmap.json").string();
   int m = 3, newVertex = -1;
   {
     studio::StudioApp app(o);
@@ -170,7 +170,7 @@ TEST(MapEdit, FilesSessionsAndTheSavedMapPath) {
     EXPECT_TRUE(app.model().mapEditor.unsaved) << "still in no map file";
   }
   {
-    studio::StudioOptions so = synchronousOptions(tmp.path / "cfg");
+    studio::StudioOptions so = synchronousOptions(tmp.path() / "cfg");
     so.sessionPath = session;
     studio::StudioApp app(so);
     app.update(0.0);
@@ -179,7 +179,7 @@ TEST(MapEdit, FilesSessionsAndTheSavedMapPath) {
     EXPECT_EQ(app.document()->retargeter->markerVertices()[m], newVertex);
     EXPECT_TRUE(app.model().mapEditor.unsaved);
     // Saving the map: the session now refers to the new file and holds no edits.
-    const std::string saved = (tmp.path / "map_edited.csv").string();
+    const std::string saved = (tmp.path() / "map_edited.csv").string();
     app.saveMap(saved);
     EXPECT_FALSE(app.model().mapEditor.unsaved);
     EXPECT_TRUE(app.model().unsaved);
@@ -189,7 +189,7 @@ TEST(MapEdit, FilesSessionsAndTheSavedMapPath) {
     app.saveSession(session);
   }
   {
-    studio::StudioOptions so = synchronousOptions(tmp.path / "cfg");
+    studio::StudioOptions so = synchronousOptions(tmp.path() / "cfg");
     so.sessionPath = session;
     studio::StudioApp app(so);
     app.update(0.0);
@@ -215,7 +215,7 @@ TEST(MapEdit, BackgroundRebuildKeepsTheUiFreeAndQueuesLaterEdits) {
   TempDir tmp;
   studio::StudioOptions o;
   o.persistent = false;
-  o.configDir = tmp.path.string();
+  o.configDir = tmp.path().string();
   studio::StudioApp app(o);
   using Clock = std::chrono::steady_clock;
   const auto wait = [&](auto done) {

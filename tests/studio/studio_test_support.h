@@ -1,33 +1,15 @@
 #pragma once
-// What the studio logic tests share: a temporary folder removed afterwards, and StudioOptions that load documents and
+// What the studio logic tests share (besides tests/support): StudioOptions that load documents and
 // solve on the calling thread, so a test sees every effect of an action as soon as it returns.
 
-#include <unistd.h>
-
-#include <cstdint>
 #include <filesystem>
-#include <string>
-#include <system_error>
 
 #include "app/studio/studio_app.h"
+#include "support/test_support.h"
 
 namespace blendmap::studio::test {
 
-/// A fresh folder under the system temp directory, unique per process and object, removed with its contents.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    path = std::filesystem::temp_directory_path() / ("blendmap-studio-test-" + std::to_string(::getpid()) + "-" +
-                                                     std::to_string(reinterpret_cast<uintptr_t>(this)));
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-};
+using blendmap::test::TempDir;  ///< tests/support/test_support.h
 
 /// Synchronous loading and solving, settings kept under `config`, no autosave during a test.
 inline StudioOptions synchronousOptions(const std::filesystem::path& config) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <random>
 
 namespace blendmap::test {
@@ -20,6 +21,12 @@ TempDir::TempDir(const std::string& tag) {
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);
+}
+
+std::string TempDir::write(const std::string& name, const std::string& text) const {
+  const std::string path = str(name);
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
 }
 
 CommandResult runCommand(const std::string& command) {

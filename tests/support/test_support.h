@@ -16,6 +16,8 @@ class TempDir {
   std::string str(const std::string& child = "") const {
     return child.empty() ? path_.string() : (path_ / child).string();
   }
+  /// Writes `text` (bytes as they are) to the file `name` in this folder and returns its path.
+  std::string write(const std::string& name, const std::string& text) const;
 
  private:
   std::filesystem::path path_;
