@@ -31,6 +31,15 @@ uint64_t mix(uint64_t h, uint64_t v) {
   return (h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2)));
 }
 
+// Every field of the camera, so a change of any one (and not some weighted sum of them) invalidates what depends on
+// the view: the inspector's pick, the legend's visible vertices.
+uint64_t cameraKey(const render::OrbitCamera& c) {
+  uint64_t h = 0;
+  for (float v : {c.yaw, c.pitch, c.distance, c.fovY, c.target.x(), c.target.y(), c.target.z()})
+    h = mix(h, std::hash<float>()(v));
+  return h;
+}
+
 std::string fileName(const std::string& p) {
   return fs::path(p).filename().string();
 }
@@ -492,7 +501,7 @@ void StudioApp::updateInspector() {
   uint64_t key =
       mix(mix(mix(static_cast<uint64_t>(hoverView_) + 7, std::hash<float>()(hoverX_)), std::hash<float>()(hoverY_)),
           mix(slot.builtRevision, static_cast<uint64_t>(slot.builtFrame)));
-  key = mix(key, std::hash<float>()(camera_.yaw + 3 * camera_.pitch + 7 * camera_.distance + camera_.target.sum()));
+  key = mix(key, cameraKey(camera_));
   if (key == inspectorKey_) return;
   inspectorKey_ = key;
   const render::ViewRect& rect = rects_[hoverView_];
@@ -1056,9 +1065,8 @@ void StudioApp::updateLegend(int view) {
       view < static_cast<int>(rects_.size()) ? rects_[view] : render::ViewRect{0, 0, 800, 600};
   uint64_t key = mix(mix(slot.builtRevision + 1, static_cast<uint64_t>(slot.builtFrame + 1)),
                      mix(reinterpret_cast<uintptr_t>(doc_.get()), slot.builtColoring));
-  key = mix(key, mix(static_cast<uint64_t>(rect.width) * 65536u + static_cast<uint64_t>(rect.height),
-                     std::hash<float>()(camera_.yaw + 3 * camera_.pitch + 7 * camera_.distance + camera_.fovY)));
-  key = mix(key, std::hash<float>()(camera_.target.x() + 3 * camera_.target.y() + 7 * camera_.target.z()));
+  key = mix(key,
+            mix(static_cast<uint64_t>(rect.width) * 65536u + static_cast<uint64_t>(rect.height), cameraKey(camera_)));
   if (key == slot.builtLegendKey) return;
   slot.builtLegendKey = key;
   const auto t0 = std::chrono::steady_clock::now();

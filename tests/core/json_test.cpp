@@ -8,17 +8,13 @@
 #include "core/util/error.h"
 #include "core/util/json.h"
 #include "support/oracles.h"
+#include "support/test_support.h"
 
 namespace blendmap::core {
 namespace {
 
 std::string parseError(const std::string& text, const std::string& source = "session.json") {
-  try {
-    Json::parse(text, source);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return test::errorOf([&] { Json::parse(text, source); });
 }
 
 bool sameJson(const Json& a, const Json& b) {

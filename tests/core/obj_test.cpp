@@ -15,12 +15,7 @@ namespace blendmap::core {
 namespace {
 
 std::string errorOf(const std::string& path) {
-  try {
-    readObj(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return test::errorOf([&] { readObj(path); });
 }
 
 TEST(Obj, ReadsTrianglesQuadsAndNgons) {

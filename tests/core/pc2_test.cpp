@@ -58,12 +58,7 @@ T readAt(const std::string& bytes, size_t offset) {
 }
 
 std::string errorOf(const std::string& path) {
-  try {
-    readPc2(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return test::errorOf([&] { readPc2(path); });
 }
 
 TEST(Pc2, HeaderBytesByHand) {

@@ -94,9 +94,7 @@ TEST(SimdKernels, PatchCostModelKernelEqualsReferenceWithMissingSamples) {
   test::GridRigOptions o;
   o.poses = 13;
   const Rig rig = test::makeGridRig(o);
-  std::vector<int> fv;
-  for (int r = 1; r < o.rows; r += 3)
-    for (int c = 1; c < o.cols; c += 3) fv.push_back(test::gridVertex(o, r, c));
+  const std::vector<int> fv = test::gridLattice(o, 3);
   const MeshTopology topo = buildMeshTopology(rig);
   const FeatureGraph graph = buildFeatureGraph(rig, topo, fv);
   Rng rng(2);

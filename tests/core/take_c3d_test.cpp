@@ -64,15 +64,7 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 // Intel (84): little-endian 16-bit words, IEEE floats. Integer storage, scale 0.5, 2 points, frames 10 and 11,
 // 1 analog channel at 200 Hz against 100 Hz points: 2 analog samples follow each frame's points.

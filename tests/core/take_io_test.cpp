@@ -17,12 +17,7 @@ namespace blendmap::core {
 namespace {
 
 std::string csvError(const std::string& path) {
-  try {
-    readTakeCsv(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return test::errorOf([&] { readTakeCsv(path); });
 }
 
 TEST(TakeCsv, HeaderInAnyColumnOrder) {

@@ -21,16 +21,7 @@ namespace {
 
 using test::TempDir;
 
-/// The message of the Error `f` throws, or "" when it does not throw.
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 const char* kHeader =
     "//Maya ASCII 2017 scene\n"

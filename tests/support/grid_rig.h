@@ -29,6 +29,14 @@ inline int gridVertex(const GridRigOptions& o, int r, int c) {
   return r * o.cols + c;
 }
 
+/// Every `step`-th vertex in both directions, starting at row and column 1: a regular marker layout.
+inline std::vector<int> gridLattice(const GridRigOptions& o, int step) {
+  std::vector<int> out;
+  for (int r = 1; r < o.rows; r += step)
+    for (int c = 1; c < o.cols; c += step) out.push_back(gridVertex(o, r, c));
+  return out;
+}
+
 inline core::Rig makeGridRig(const GridRigOptions& o = {}) {
   core::Rig rig;
   rig.source = "grid";

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/util/error.h"
+
 namespace blendmap::test {
 
 /// A fresh empty folder under the system temp dir, removed when the object goes away.
@@ -37,6 +39,17 @@ CommandResult runCommand(const std::string& command);
 std::string sharedDataDir();
 /// Path of the project's source tree.
 std::string sourceDir();
+
+/// The message of the core::Error that `f()` throws, or "" when it throws none (bad-input tests check the wording).
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const core::Error& e) {
+    return e.what();
+  }
+  return "";
+}
 
 /// Names of the regular files in a folder (sorted), to check that failed commands write nothing.
 std::vector<std::string> listFiles(const std::filesystem::path& dir);
