@@ -19,8 +19,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
 
-# Sources include each other from the project root: #include "core/rig/rig.h".
+# Sources include each other from the project root: #include "core/formats/rig.h".
 set(BLENDMAP_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+include(cmake/blendmap_layers.cmake)
 
 add_subdirectory(core)
 if(BLENDMAP_BUILD_STUDIO)

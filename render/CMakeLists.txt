@@ -18,8 +18,6 @@ add_custom_command(
   COMMENT "Embedding shaders/*.glsl"
   VERBATIM)
 
-file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(blendmap_render STATIC ${RENDER_SOURCES} ${EMBEDDED_SHADERS_CPP})
-add_library(blendmap::render ALIAS blendmap_render)
-target_include_directories(blendmap_render PUBLIC ${BLENDMAP_ROOT})
-target_link_libraries(blendmap_render PUBLIC blendmap::core PRIVATE PkgConfig::EPOXY OpenGL::GL PkgConfig::STB)
+blendmap_folder_sources(RENDER_SOURCES render)
+blendmap_layer(render FOLDER render DEPS pipeline demo SOURCES ${RENDER_SOURCES} ${EMBEDDED_SHADERS_CPP}
+               PRIVATE_LINKS PkgConfig::EPOXY OpenGL::GL PkgConfig::STB)

@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libtinyobjloader-dev
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0 libepoxy-dev
   libgtest-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth ccache
 )
 
 missing=()

@@ -4,8 +4,5 @@ find_package(PkgConfig REQUIRED)
 # Debian's imgui.pc adds -lstb, which the font code needs.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
-file(GLOB UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(blendmap_ui STATIC ${UI_SOURCES})
-add_library(blendmap::ui ALIAS blendmap_ui)
-target_include_directories(blendmap_ui PUBLIC ${BLENDMAP_ROOT})
-target_link_libraries(blendmap_ui PUBLIC blendmap::render PkgConfig::IMGUI)
+blendmap_folder_sources(UI_SOURCES ui)
+blendmap_layer(ui FOLDER ui DEPS render SOURCES ${UI_SOURCES} LINKS PkgConfig::IMGUI)

@@ -9,7 +9,7 @@
 #include "app/eval/eval_takes.h"
 #include "app/eval/eval_variants.h"
 #include "app/eval/face_render.h"
-#include "core/rig/rig_io.h"
+#include "core/formats/rig_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/text_file.h"

@@ -5,11 +5,11 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/eval/face_render.h"
-#include "core/rig/rig_io.h"
+#include "core/align/map_fit.h"
+#include "core/formats/marker_map_edit.h"
+#include "core/formats/rig_io.h"
+#include "core/formats/take_io.h"
 #include "core/synth/synth.h"
-#include "core/take/map_fit.h"
-#include "core/take/marker_map_edit.h"
-#include "core/take/take_io.h"
 #include "core/util/error.h"
 
 namespace blendmap::app {

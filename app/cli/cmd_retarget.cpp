@@ -3,7 +3,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/solve_options.h"
-#include "core/retarget/pipeline.h"
+#include "core/pipeline/pipeline.h"
 
 namespace blendmap::app {
 

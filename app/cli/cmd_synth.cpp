@@ -2,12 +2,12 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "core/io/pc2.h"
-#include "core/io/retarget_outputs.h"
-#include "core/rig/rig_io.h"
-#include "core/synth/livelink.h"
+#include "core/formats/livelink.h"
+#include "core/formats/pc2.h"
+#include "core/formats/rig_io.h"
+#include "core/formats/take_io.h"
+#include "core/pipeline/retarget_outputs.h"
 #include "core/synth/synth.h"
-#include "core/take/take_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 

@@ -2,7 +2,7 @@
 // The solver, cost, graph, blending and alignment options shared by `retarget` and `demo`, declared once.
 
 #include "app/cli/args.h"
-#include "core/retarget/pipeline.h"
+#include "core/pipeline/pipeline.h"
 
 namespace blendmap::app {
 

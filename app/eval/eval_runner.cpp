@@ -6,7 +6,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/solve_options.h"
-#include "core/retarget/evaluation.h"
+#include "core/pipeline/evaluation.h"
 #include "core/util/error.h"
 
 namespace blendmap::app {

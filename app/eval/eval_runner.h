@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/rig.h"
+#include "core/formats/take.h"
 #include "core/metrics/metrics.h"
-#include "core/retarget/pipeline.h"
-#include "core/rig/rig.h"
-#include "core/take/take.h"
+#include "core/pipeline/pipeline.h"
 
 namespace blendmap::app {
 

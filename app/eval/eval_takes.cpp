@@ -1,11 +1,11 @@
 #include "app/eval/eval_takes.h"
 
-#include "core/io/pc2.h"
-#include "core/retarget/evaluation.h"
-#include "core/synth/livelink.h"
+#include "core/formats/livelink.h"
+#include "core/formats/marker_map.h"
+#include "core/formats/pc2.h"
+#include "core/formats/take_io.h"
+#include "core/pipeline/evaluation.h"
 #include "core/synth/synth.h"
-#include "core/take/marker_map.h"
-#include "core/take/take_io.h"
 #include "core/util/error.h"
 
 namespace blendmap::app {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "app/eval/image.h"
-#include "core/rig/rig.h"
+#include "core/formats/rig.h"
 
 namespace blendmap::app {
 

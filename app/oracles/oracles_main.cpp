@@ -16,11 +16,11 @@
 #include <string>
 
 #include "core/blend/pose_set_blender.h"
+#include "core/formats/livelink.h"
+#include "core/formats/rig_io.h"
 #include "core/metrics/metrics.h"
 #include "core/retarget/global_solver.h"
 #include "core/retarget/retargeter.h"
-#include "core/rig/rig_io.h"
-#include "core/synth/livelink.h"
 #include "core/synth/synth.h"
 #include "core/util/error.h"
 

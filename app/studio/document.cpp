@@ -5,11 +5,11 @@
 #include <filesystem>
 
 #include "core/demo/demo_scene.h"
-#include "core/io/pc2.h"
-#include "core/retarget/evaluation.h"
-#include "core/rig/rig_io.h"
-#include "core/take/marker_map_edit.h"
-#include "core/take/take_io.h"
+#include "core/formats/marker_map_edit.h"
+#include "core/formats/pc2.h"
+#include "core/formats/rig_io.h"
+#include "core/formats/take_io.h"
+#include "core/pipeline/evaluation.h"
 #include "core/util/error.h"
 #include "render/mesh_data.h"
 

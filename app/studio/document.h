@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/formats/marker_map.h"
+#include "core/formats/rig.h"
+#include "core/formats/take.h"
 #include "core/retarget/retargeter.h"
-#include "core/rig/rig.h"
-#include "core/take/marker_map.h"
-#include "core/take/take.h"
 
 namespace blendmap::studio {
 

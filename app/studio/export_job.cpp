@@ -1,8 +1,8 @@
 #include "app/studio/export_job.h"
 
-#include "core/io/pc2.h"
-#include "core/io/retarget_outputs.h"
-#include "core/retarget/evaluation.h"
+#include "core/formats/pc2.h"
+#include "core/pipeline/evaluation.h"
+#include "core/pipeline/retarget_outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 

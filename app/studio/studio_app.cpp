@@ -12,8 +12,8 @@
 #include "app/studio/inspector.h"
 #include "app/studio/picking.h"
 #include "app/studio/visibility.h"
+#include "core/formats/marker_map_edit.h"
 #include "core/metrics/metrics.h"
-#include "core/take/marker_map_edit.h"
 #include "core/util/error.h"
 
 namespace blendmap::studio {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/solve/bounded_qp.h"
+#include "core/math/bounded_qp.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {

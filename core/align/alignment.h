@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rig/rig.h"
-#include "core/take/take.h"
+#include "core/formats/rig.h"
+#include "core/formats/take.h"
 
 namespace blendmap::core {
 

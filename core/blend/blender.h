@@ -10,10 +10,10 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/graph/feature_graph.h"
-#include "core/graph/mesh_topology.h"
-#include "core/rig/rig.h"
+#include "core/formats/rig.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
 
 namespace blendmap::core {
 

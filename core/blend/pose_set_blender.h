@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/blend/pose_set_weights.h"
-#include "core/graph/mesh_topology.h"
+#include "core/mesh/mesh_topology.h"
 
 namespace blendmap::core {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "core/blend/blender.h"
-#include "core/cost/label_set.h"
-#include "core/rig/rig.h"
+#include "core/formats/rig.h"
+#include "core/model/label_set.h"
 
 namespace blendmap::core {
 

@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "core/rig/rig.h"
+#include "core/formats/rig.h"
 
 namespace blendmap::core {
 

@@ -16,8 +16,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/graph/feature_graph.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
 
 namespace blendmap::core {
 

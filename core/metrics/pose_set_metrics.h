@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/graph/feature_graph.h"
 #include "core/metrics/metrics.h"
+#include "core/model/feature_graph.h"
 
 namespace blendmap::core {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/solve/bounded_qp.h"
+#include "core/math/bounded_qp.h"
 
 namespace blendmap::core {
 

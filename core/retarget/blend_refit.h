@@ -14,14 +14,14 @@
 // truth of a blendshape performance has one weight per pose; spatial variation of a pose's weight between markers
 // is error the markers cannot see). An optional causal temporal term (lambda_w / F) sum (x_{i,p} - x'_{i,p})^2 over
 // the poses a feature kept from the previous frame (x' its refitted weights there) smooths weights over time as
-// --global-kt does for the global solve. Projected Gauss-Seidel from x0 (solve/bounded_qp.h). Only feature markers take
+// --global-kt does for the global solve. Projected Gauss-Seidel from x0 (math/bounded_qp.h). Only feature markers take
 // part: held-out markers stay unseen. Pose sets (labels) do not change, so flips and poses per frame do not either.
 
 #include <Eigen/Core>
 #include <vector>
 
 #include "core/blend/pose_set_blender.h"
-#include "core/graph/feature_graph.h"
+#include "core/model/feature_graph.h"
 
 namespace blendmap::core {
 

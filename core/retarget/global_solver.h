@@ -15,8 +15,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/rig/rig.h"
-#include "core/solve/bounded_qp.h"
+#include "core/formats/rig.h"
+#include "core/math/bounded_qp.h"
 
 namespace blendmap::core {
 

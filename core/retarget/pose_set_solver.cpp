@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
-#include "core/cost/pose_set_qp.h"
-#include "core/solve/bounded_qp.h"
+#include "core/math/bounded_qp.h"
+#include "core/math/pose_set_qp.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {

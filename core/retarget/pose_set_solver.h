@@ -7,7 +7,7 @@
 //     `candidatePoses` poses with the largest explained energy w_p^2 G_pp are kept.
 //  2. Candidates: every k-subset of those poses, plus the set feature i and its neighbours chose on the previous
 //     frame (so holding a set and agreeing with a neighbour are always possible).
-//  3. Unary R_i(t): the exact QP of set t (cost/pose_set_qp.h; Box or Simplex weights), normalised like the pair
+//  3. Unary R_i(t): the exact QP of set t (math/pose_set_qp.h; Box or Simplex weights), normalised like the pair
 //     costs (|present patch markers| sigma^2), so k_s and k_t mean what they mean for the paper's solver.
 //  4. Labels: min-sum BP with S(s, t) = k - |s ∩ t| (or each feature alone when k_s = 0); weights: the chosen
 //     candidates' QP weights.
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/blend/pose_set_weights.h"
-#include "core/cost/patch_costs.h"
+#include "core/model/patch_costs.h"
 #include "core/solve/set_bp.h"
 
 namespace blendmap::core {

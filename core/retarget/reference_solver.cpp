@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/cost/pose_pair_qp.h"
+#include "core/math/pose_pair_qp.h"
 
 namespace blendmap::core {
 

@@ -14,9 +14,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/cost/patch_costs.h"
-#include "core/graph/feature_graph.h"
-#include "core/rig/rig.h"
+#include "core/formats/rig.h"
+#include "core/model/feature_graph.h"
+#include "core/model/patch_costs.h"
 #include "core/solve/bp_solver.h"
 
 namespace blendmap::core {

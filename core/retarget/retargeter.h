@@ -5,7 +5,7 @@
 // patches and Gram matrices, blending weights. Per-frame projections and unary costs are computed on first use
 // (or all at once by `precompute`, on several threads) and cached, so a change of k_s, k_t, the iteration cap or
 // damping re-runs only the solve (the studio relies on this). A one-call entry point for scripts is retarget() in
-// retarget/pipeline.h.
+// pipeline/pipeline.h.
 
 #include <Eigen/Core>
 #include <functional>
@@ -18,17 +18,17 @@
 #include "core/align/alignment.h"
 #include "core/blend/blender.h"
 #include "core/blend/pose_set_weights.h"
-#include "core/cost/patch_costs.h"
-#include "core/graph/feature_graph.h"
-#include "core/graph/mesh_topology.h"
+#include "core/formats/rig.h"
+#include "core/formats/take.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/model/feature_graph.h"
+#include "core/model/patch_costs.h"
 #include "core/retarget/blend_refit.h"
 #include "core/retarget/global_solver.h"
 #include "core/retarget/pose_set_solver.h"
-#include "core/rig/rig.h"
 #include "core/solve/bp_solver.h"
 #include "core/solve/energy.h"
 #include "core/solve/visitor.h"
-#include "core/take/take.h"
 
 namespace blendmap::core {
 

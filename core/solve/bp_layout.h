@@ -1,5 +1,5 @@
 #pragma once
-// BpSolver's internal arrangement of the L labels for messages, theta and beliefs (simd/kernels.h, CirculantShape).
+// BpSolver's internal arrangement of the L labels for messages, theta and beliefs (math/kernels.h, CirculantShape).
 //
 // Label {a, b} sits in row r = ((b - a) mod P) - 1 or ((a - b) mod P) - 1, whichever is below floor(P / 2), at lane a
 // or b accordingly: row r, lane a holds {a, (a + r + 1) mod P}. For P = 57 (ICT-FaceKit): 28 rows of 64 lanes, 1,792
@@ -8,8 +8,8 @@
 
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/simd/kernels.h"
+#include "core/math/kernels.h"
+#include "core/model/label_set.h"
 
 namespace blendmap::core {
 

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "core/cost/label_set.h"
+#include "core/model/label_set.h"
 
 namespace blendmap::core {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <thread>
 
-#include "core/simd/kernels.h"
+#include "core/math/kernels.h"
 #include "core/solve/bp_message.h"
 #include "core/util/error.h"
 

@@ -17,9 +17,9 @@
 #include <memory>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/graph/directed_edges.h"
-#include "core/graph/feature_graph.h"
+#include "core/model/directed_edges.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
 #include "core/solve/bp_layout.h"
 #include "core/solve/visitor.h"
 
@@ -39,7 +39,7 @@ struct BpOptions {
   bool warmStart = true;
   /// Use the O(L + P) message (off: the textbook O(L^2) message, for reference and benchmarks).
   bool fastMessages = true;
-  /// Use the vectorised kernels (simd/kernels.h) for beliefs, messages, the temporal term and the argmin; off: the
+  /// Use the vectorised kernels (math/kernels.h) for beliefs, messages, the temporal term and the argmin; off: the
   /// scalar loops they reproduce bitwise (the test oracle). Damped messages always take the scalar path.
   bool simd = true;
   /// Threads for the sweeps (1: the calling thread only; 0: all cores on graphs of at least kAutoThreadFeatures

@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/graph/directed_edges.h"
-#include "core/graph/feature_graph.h"
+#include "core/model/directed_edges.h"
+#include "core/model/feature_graph.h"
 #include "core/solve/bp_solver.h"
 
 namespace blendmap::core {

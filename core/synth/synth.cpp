@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "core/graph/mesh_topology.h"
+#include "core/mesh/mesh_topology.h"
 #include "core/util/error.h"
 #include "core/util/random.h"
 #include "core/util/text_file.h"

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "core/rig/rig.h"
-#include "core/take/marker_map.h"
-#include "core/take/take.h"
+#include "core/formats/marker_map.h"
+#include "core/formats/rig.h"
+#include "core/formats/take.h"
 
 namespace blendmap::core {
 

@@ -8,8 +8,8 @@
 
 #include "bench_data.h"
 #include "bench_results.h"
+#include "core/math/kernels.h"
 #include "core/retarget/reference_solver.h"
-#include "core/simd/kernels.h"
 #include "core/solve/energy.h"
 
 namespace blendmap::bench {

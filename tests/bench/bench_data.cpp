@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "core/rig/rig_io.h"
-#include "core/synth/livelink.h"
+#include "core/formats/livelink.h"
+#include "core/formats/rig_io.h"
 
 namespace blendmap::bench {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/rig.h"
 #include "core/retarget/retargeter.h"
-#include "core/rig/rig.h"
 #include "core/synth/synth.h"
 
 namespace blendmap::bench {

@@ -8,7 +8,7 @@
 
 #include "bench_data.h"
 #include "bench_results.h"
-#include "core/simd/kernels.h"
+#include "core/math/kernels.h"
 
 namespace blendmap::bench {
 namespace {

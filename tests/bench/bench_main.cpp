@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "bench_results.h"
-#include "core/simd/kernels.h"
+#include "core/math/kernels.h"
 
 namespace blendmap::bench {
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/retarget/evaluation.h"
+#include "core/pipeline/evaluation.h"
 #include "core/retarget/retargeter.h"
 
 using namespace blendmap::core;

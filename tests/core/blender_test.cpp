@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "core/blend/blender.h"
-#include "core/cost/label_set.h"
-#include "core/graph/mesh_topology.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/model/label_set.h"
 #include "support/grid_rig.h"
 #include "support/oracles.h"
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/math/bounded_qp.h"
 #include "core/retarget/global_solver.h"
-#include "core/solve/bounded_qp.h"
 
 using namespace blendmap::core;
 namespace {

@@ -7,7 +7,7 @@
 #include <set>
 #include <vector>
 
-#include "core/cost/label_set.h"
+#include "core/model/label_set.h"
 #include "core/solve/bp_message.h"
 #include "support/oracles.h"
 

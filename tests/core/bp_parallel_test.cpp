@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/graph/feature_graph.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
 #include "core/solve/bp_solver.h"
 #include "support/oracles.h"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/graph/feature_graph.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
 #include "core/solve/bp_solver.h"
 #include "core/solve/energy.h"
 #include "core/util/error.h"

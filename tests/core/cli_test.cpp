@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/io/pc2.h"
+#include "core/formats/pc2.h"
 #include "core/util/json.h"
 #include "support/test_support.h"
 #include "support/tiny_rig.h"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rig/rig_io.h"
+#include "core/formats/rig_io.h"
 #include "support/test_support.h"
 
 namespace blendmap::core {

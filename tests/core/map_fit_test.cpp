@@ -6,8 +6,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/take/map_fit.h"
-#include "core/take/marker_map_edit.h"
+#include "core/align/map_fit.h"
+#include "core/formats/marker_map_edit.h"
 #include "core/util/error.h"
 #include "support/test_support.h"
 

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/graph/feature_graph.h"
+#include "core/formats/rig.h"
 #include "core/metrics/metrics.h"
-#include "core/rig/rig.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
 
 namespace blendmap::core {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rig/obj_mesh.h"
+#include "core/formats/obj_mesh.h"
 #include "core/util/error.h"
 #include "support/test_support.h"
 

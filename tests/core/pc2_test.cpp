@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/io/pc2.h"
+#include "core/formats/pc2.h"
 #include "core/util/error.h"
 #include "support/oracles.h"
 #include "support/test_support.h"

@@ -7,10 +7,10 @@
 #include <functional>
 #include <limits>
 
-#include "core/cost/pose_pair_qp.h"
-#include "core/cost/pose_set_qp.h"
+#include "core/math/bounded_qp.h"
+#include "core/math/pose_pair_qp.h"
+#include "core/math/pose_set_qp.h"
 #include "core/metrics/pose_set_metrics.h"
-#include "core/solve/bounded_qp.h"
 #include "core/solve/set_bp.h"
 
 using namespace blendmap::core;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/cost/pose_pair_qp.h"
+#include "core/math/pose_pair_qp.h"
 #include "support/oracles.h"
 
 namespace blendmap::core {

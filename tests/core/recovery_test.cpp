@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "core/cost/patch_costs.h"
-#include "core/graph/feature_graph.h"
 #include "core/metrics/metrics.h"
+#include "core/model/feature_graph.h"
+#include "core/model/patch_costs.h"
 #include "core/retarget/retargeter.h"
 #include "support/grid_rig.h"
 #include "support/oracles.h"

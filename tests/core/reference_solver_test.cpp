@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/cost/patch_costs.h"
-#include "core/graph/feature_graph.h"
-#include "core/graph/mesh_topology.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/model/feature_graph.h"
+#include "core/model/patch_costs.h"
 #include "core/retarget/reference_solver.h"
 #include "core/solve/bp_solver.h"
 #include "core/solve/energy.h"

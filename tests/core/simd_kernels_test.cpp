@@ -1,4 +1,4 @@
-// The vectorised kernels (core/simd/kernels.h) against the scalar code they replace, for every instruction set this
+// The vectorised kernels (core/math/kernels.h) against the scalar code they replace, for every instruction set this
 // build and this CPU offer: exact equality (==, so only the sign of zero may differ), not a tolerance. Also the BP
 // label layout (bp_layout.h) and BpSolver with kernels on vs off.
 
@@ -10,11 +10,11 @@
 #include <limits>
 #include <vector>
 
-#include "core/cost/label_set.h"
-#include "core/cost/patch_costs.h"
-#include "core/cost/pose_pair_qp.h"
-#include "core/graph/feature_graph.h"
-#include "core/simd/kernels.h"
+#include "core/math/kernels.h"
+#include "core/math/pose_pair_qp.h"
+#include "core/model/feature_graph.h"
+#include "core/model/label_set.h"
+#include "core/model/patch_costs.h"
 #include "core/solve/bp_layout.h"
 #include "core/solve/bp_message.h"
 #include "core/solve/bp_solver.h"

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "core/take/take_c3d.h"
-#include "core/take/take_formats.h"
-#include "core/take/take_io.h"
+#include "core/formats/take_c3d.h"
+#include "core/formats/take_formats.h"
+#include "core/formats/take_io.h"
 #include "core/util/error.h"
 #include "support/test_support.h"
 

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "core/take/take.h"
-#include "core/take/take_io.h"
+#include "core/formats/take.h"
+#include "core/formats/take_io.h"
 #include "core/util/error.h"
 #include "support/oracles.h"
 #include "support/test_support.h"

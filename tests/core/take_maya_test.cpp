@@ -10,9 +10,9 @@
 #include <fstream>
 #include <string>
 
-#include "core/take/take_formats.h"
-#include "core/take/take_io.h"
-#include "core/take/take_maya.h"
+#include "core/formats/take_formats.h"
+#include "core/formats/take_io.h"
+#include "core/formats/take_maya.h"
 #include "core/util/error.h"
 #include "support/test_support.h"
 

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "core/cost/patch_costs.h"
+#include "core/model/patch_costs.h"
 #include "core/retarget/retargeter.h"
 #include "support/grid_rig.h"
 

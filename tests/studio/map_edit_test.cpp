@@ -14,9 +14,9 @@
 #include "app/studio/session.h"
 #include "app/studio/studio_app.h"
 #include "core/demo/demo_scene.h"
-#include "core/rig/rig_io.h"
-#include "core/take/marker_map_edit.h"
-#include "core/take/take_io.h"
+#include "core/formats/marker_map_edit.h"
+#include "core/formats/rig_io.h"
+#include "core/formats/take_io.h"
 #include "studio_test_support.h"
 
 namespace fs = std::filesystem;

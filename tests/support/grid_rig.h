@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rig/rig.h"
+#include "core/formats/rig.h"
 #include "support/oracles.h"
 
 namespace blendmap::test {

@@ -1,0 +1,3 @@
+# Take-to-rig alignment (similarity on the neutral frame, rigid stabilisation) and marker-map fitting.
+blendmap_folder_sources(sources core/align)
+blendmap_layer(align FOLDER core/align DEPS formats math SOURCES ${sources})

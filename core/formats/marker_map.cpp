@@ -1,0 +1,86 @@
+#include "core/formats/marker_map.h"
+
+#include <sstream>
+
+#include "core/util/error.h"
+#include "core/util/text_file.h"
+
+namespace blendmap::core {
+
+int MarkerMap::find(const std::string& marker) const {
+  for (size_t i = 0; i < markers.size(); ++i)
+    if (markers[i] == marker) return static_cast<int>(i);
+  return -1;
+}
+
+MarkerMap readMarkerMap(const std::string& path, int numVertices) {
+  const std::string text = readTextFile(path, "marker map");
+  std::istringstream in(text);
+  std::string line;
+  MarkerMap map;
+  int lineNo = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    auto f = splitFields(line);
+    if (f.size() == 1 && f[0].empty()) continue;
+    if (!f[0].empty() && f[0][0] == '#') continue;
+    const std::string where = path + ":" + std::to_string(lineNo);
+    if (!header) {
+      header = true;
+      if (f.size() >= 2 && toLower(f[0]) == "marker" && toLower(f[1]) == "vertex") continue;
+      throw Error(where + ": a marker map starts with the header 'marker,vertex'");
+    }
+    if (f.size() < 2) throw Error(where + ": expected 'marker,vertex'");
+    long v;
+    if (!parseInt(f[1], v)) throw Error(where + ": the vertex '" + f[1] + "' is not an integer");
+    if (v < 0 || v >= numVertices)
+      throw Error(where + ": vertex " + std::to_string(v) + " of marker '" + f[0] + "' is outside the rig (0.." +
+                  std::to_string(numVertices - 1) + ")");
+    if (map.find(f[0]) >= 0) throw Error(where + ": marker '" + f[0] + "' is mapped twice");
+    map.markers.push_back(f[0]);
+    map.vertices.push_back(static_cast<int>(v));
+  }
+  if (map.markers.empty()) throw Error(path + ": the marker map is empty");
+  return map;
+}
+
+std::string markerMapCsvText(const MarkerMap& map) {
+  std::string out = "marker,vertex\n";
+  for (size_t i = 0; i < map.markers.size(); ++i) out += map.markers[i] + "," + std::to_string(map.vertices[i]) + "\n";
+  return out;
+}
+
+std::vector<int> resolveMarkerVertices(const Take& take, const MarkerMap* map, int numVertices) {
+  std::vector<int> out(take.numMarkers(), -1);
+  std::vector<std::string> unmapped;
+  for (int m = 0; m < take.numMarkers(); ++m) {
+    const std::string& name = take.markerNames[m];
+    if (map) {
+      int k = map->find(name);
+      if (k >= 0) {
+        out[m] = map->vertices[k];
+        continue;
+      }
+    }
+    long v;
+    if (name.size() > 1 && name[0] == 'v' && parseInt(name.substr(1), v)) {
+      if (v < 0 || v >= numVertices)
+        throw Error(take.source + ": marker '" + name + "' names vertex " + std::to_string(v) + " but the rig has " +
+                    std::to_string(numVertices) + " vertices (wrong rig for this take?)");
+      out[m] = static_cast<int>(v);
+      continue;
+    }
+    unmapped.push_back(name);
+  }
+  if (!unmapped.empty()) {
+    std::string list;
+    for (size_t i = 0; i < unmapped.size() && i < 12; ++i) list += (i ? ", " : "") + unmapped[i];
+    if (unmapped.size() > 12) list += ", ... (" + std::to_string(unmapped.size()) + " in all)";
+    throw Error(take.source + ": no rig vertex for marker" + (unmapped.size() > 1 ? "s " : " ") + list +
+                (map ? "; add them to the marker map" : "; give a marker map with --map <map.csv> (marker,vertex)"));
+  }
+  return out;
+}
+
+}  // namespace blendmap::core

@@ -1,0 +1,170 @@
+#include "core/formats/rig_io.h"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "core/formats/obj_mesh.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+#include "core/util/json.h"
+#include "core/util/text_file.h"
+
+namespace fs = std::filesystem;
+
+namespace blendmap::core {
+
+namespace {
+struct RigFiles {
+  std::string neutral;
+  std::vector<std::string> poseNames;
+  std::vector<std::string> posePaths;
+};
+
+RigFiles filesFromFolder(const std::string& folder) {
+  RigFiles files;
+  std::vector<std::string> objs;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.is_regular_file() && fileExtension(entry.path().string()) == "obj") objs.push_back(entry.path().string());
+  std::sort(objs.begin(), objs.end());
+  if (objs.empty()) throw Error(folder + ": no .obj files in this rig folder");
+  std::vector<std::string> neutrals;
+  for (const auto& p : objs)
+    if (toLower(fileStem(p)).find("neutral") != std::string::npos) neutrals.push_back(p);
+  if (neutrals.empty())
+    throw Error(folder +
+                ": no OBJ whose name contains 'neutral'; rename the neutral mesh (e.g. Neutral.obj) or "
+                "write a rig.json naming it");
+  if (neutrals.size() > 1)
+    throw Error(folder + ": several OBJs have 'neutral' in their name (" + fileStem(neutrals[0]) + ", " +
+                fileStem(neutrals[1]) + "); write a rig.json naming the neutral");
+  files.neutral = neutrals[0];
+  for (const auto& p : objs)
+    if (p != files.neutral) {
+      files.poseNames.push_back(fileStem(p));
+      files.posePaths.push_back(p);
+    }
+  return files;
+}
+
+RigFiles filesFromManifest(const std::string& manifest) {
+  Json j = Json::parseFile(manifest);
+  if (!j.isObject()) throw Error(manifest + ": a rig manifest must be a JSON object with \"neutral\" and \"poses\"");
+  fs::path base = fs::path(manifest).parent_path();
+  auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
+  RigFiles files;
+  const Json* n = j.find("neutral");
+  if (!n) throw Error(manifest + ": missing \"neutral\" (the neutral mesh's OBJ path)");
+  files.neutral = resolve(n->asString(manifest + ": \"neutral\""));
+  const Json* poses = j.find("poses");
+  if (!poses) throw Error(manifest + ": missing \"poses\" (a list of OBJ paths or an object name -> path)");
+  if (poses->isArray()) {
+    for (const auto& p : poses->asArray()) {
+      std::string path = resolve(p.asString(manifest + ": an entry of \"poses\""));
+      files.poseNames.push_back(fileStem(path));
+      files.posePaths.push_back(path);
+    }
+  } else {
+    for (const auto& [name, p] : poses->asObject(manifest + ": \"poses\"")) {
+      files.poseNames.push_back(name);
+      files.posePaths.push_back(resolve(p.asString(manifest + ": pose \"" + name + "\"")));
+    }
+  }
+  return files;
+}
+}  // namespace
+
+Rig loadRig(const std::string& path, const RigLoadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path + ": rig not found (give a folder of OBJs or a rig.json)");
+  RigFiles files = fs::is_directory(path, ec) ? filesFromFolder(path) : filesFromManifest(path);
+  if (files.posePaths.size() < 2)
+    throw Error(path + ": a rig needs at least two poses besides the neutral (found " +
+                std::to_string(files.posePaths.size()) + ")");
+
+  const int total = static_cast<int>(files.posePaths.size()) + 1;
+  std::vector<ObjMesh> meshes(total);
+  std::vector<std::string> paths = {files.neutral};
+  paths.insert(paths.end(), files.posePaths.begin(), files.posePaths.end());
+
+  std::atomic<int> next{0}, done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex mutex;
+  std::string firstError;
+  int firstErrorIndex = total;
+  auto work = [&]() {
+    while (!cancelled) {
+      int i = next++;
+      if (i >= total) return;
+      try {
+        meshes[i] = readObj(paths[i]);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (i < firstErrorIndex) {
+          firstErrorIndex = i;
+          firstError = e.what();
+        }
+      }
+      int d = ++done;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!options.progress(d, total)) cancelled = true;
+      }
+    }
+  };
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, 8);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (cancelled) throw Cancelled();
+  if (!firstError.empty()) throw Error(firstError);
+
+  Rig rig;
+  rig.source = path;
+  rig.neutralName = fileStem(files.neutral);
+  rig.neutral = std::move(meshes[0].vertices);
+  rig.faceOffsets = std::move(meshes[0].faceOffsets);
+  rig.faceIndices = std::move(meshes[0].faceIndices);
+  for (int i = 1; i < total; ++i) {
+    const ObjMesh& m = meshes[i];
+    const std::string& p = paths[i];
+    if (m.vertices.rows() != rig.neutral.rows())
+      throw Error(p + ": has " + std::to_string(m.vertices.rows()) + " vertices but the neutral " + files.neutral +
+                  " has " + std::to_string(rig.neutral.rows()) +
+                  "; every pose must be the neutral's mesh with moved vertices (is the file truncated?)");
+    if (m.faceOffsets != rig.faceOffsets || m.faceIndices != rig.faceIndices)
+      throw Error(p + ": its faces differ from the neutral's (" + files.neutral +
+                  "); every pose must share the neutral's topology");
+    rig.poseNames.push_back(files.poseNames[i - 1]);
+    rig.deltas.push_back(m.vertices - rig.neutral);
+  }
+  rig.validate(path);
+  return rig;
+}
+
+void saveRig(const Rig& rig, const std::string& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw Error(folder + ": cannot create the rig folder: " + ec.message());
+  std::string neutralName = toLower(rig.neutralName).find("neutral") == std::string::npos ? "neutral" : rig.neutralName;
+  writeObj((fs::path(folder) / (neutralName + ".obj")).string(), rig.neutral, rig.faceOffsets, rig.faceIndices,
+           "blendmap rig neutral");
+  Json manifest = Json::object();
+  manifest.set("neutral", neutralName + ".obj");
+  Json poses = Json::object();
+  for (int p = 0; p < rig.numPoses(); ++p) {
+    std::string file = rig.poseNames[p] + ".obj";
+    writeObj((fs::path(folder) / file).string(), rig.neutral + rig.deltas[p], rig.faceOffsets, rig.faceIndices,
+             "blendmap rig pose " + rig.poseNames[p]);
+    poses.set(rig.poseNames[p], file);
+  }
+  manifest.set("poses", poses);
+  // Named so that loading the folder itself and loading the manifest give the same rig.
+  writeFileAtomic((fs::path(folder) / "rig.json").string(), manifest.dump());
+}
+
+}  // namespace blendmap::core

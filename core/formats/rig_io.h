@@ -1,0 +1,31 @@
+#pragma once
+// Loading and saving rigs.
+//
+// A rig on disk is either
+//  - a folder of OBJ files in which exactly one file name contains "neutral" (any case); every other OBJ is a pose
+//    named by its file stem (ICT-FaceKit's folder and a folder with Neutral.obj both load as they are), or
+//  - a `rig.json` manifest: {"neutral": "face.obj", "poses": ["smile_L.obj", ...]} or
+//    {"neutral": ..., "poses": {"smile_L": "a.obj", ...}}; paths are relative to the manifest.
+// Every pose must have the neutral's vertex count and faces; one that does not is an error naming the file.
+
+#include <functional>
+#include <string>
+
+#include "core/formats/rig.h"
+
+namespace blendmap::core {
+
+struct RigLoadOptions {
+  /// Called after each mesh is read with (meshes read, meshes in all); return false to cancel (throws Cancelled).
+  std::function<bool(int, int)> progress;
+  /// Threads used to parse OBJ files (0 = hardware concurrency).
+  int threads = 0;
+};
+
+/// Loads a rig folder or manifest. Throws Error with a message naming the file at fault.
+Rig loadRig(const std::string& path, const RigLoadOptions& options = {});
+
+/// Writes the rig as a folder of OBJs (neutral as `<neutralName>.obj`, which contains "neutral") plus a rig.json.
+void saveRig(const Rig& rig, const std::string& folder);
+
+}  // namespace blendmap::core

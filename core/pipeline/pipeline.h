@@ -1,0 +1,54 @@
+#pragma once
+// One call from files to a written result: what `blendmap retarget` runs, and what scripts call.
+//
+//   RetargetJob job; job.rigPath = ...; job.takePath = ...; job.outDir = "out";
+//   RetargetResult r = runRetargetJob(job);
+//
+// Outputs are staged and moved into place only when every file is complete (util/atomic_file.h).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/pipeline/evaluation.h"
+#include "core/pipeline/retarget_outputs.h"
+#include "core/retarget/retargeter.h"
+
+namespace blendmap::core {
+
+struct RetargetJob {
+  std::string rigPath;    ///< rig folder or rig.json
+  std::string takePath;   ///< CSV, TRC or another registered take format
+  std::string mapPath;    ///< marker map CSV (empty: markers named v<index>)
+  std::string truthPath;  ///< optional truth PC2 (dense RMS, jitter)
+  std::string outDir;     ///< output folder (empty: solve and report only)
+  double fps = 60.0;      ///< frame rate to assume when the take does not say
+  /// Hide every K-th marker (1-based K-th, 2K-th, ...) from the solve and report held-out marker RMS (0 = off).
+  int holdout = 0;
+  RetargetSetup setup;
+  SolveParams params;
+  /// Progress over the whole job, 0..1, with a stage name; return false to cancel.
+  std::function<bool(double, const std::string&)> progress;
+};
+
+struct RetargetResult {
+  TakeSolution solution;
+  Evaluation evaluation;
+  ReportTimings timings;
+  Json report;
+  std::string summary;
+  std::vector<std::string> written;  ///< files written, relative to outDir
+};
+
+RetargetResult runRetargetJob(const RetargetJob& job);
+
+/// Writes labels.csv, curves.csv, mesh.pc2 and report.json for a solved take, atomically, into outDir.
+/// Returns the evaluation (metrics and curves) computed on the way. `timings` gets blendMs filled in.
+Evaluation writeRetargetOutputs(const Retargeter& r, const TakeSolution& solution,
+                                const std::vector<Eigen::MatrixXd>* truth, const std::string& outDir,
+                                ReportTimings& timings, Json* reportOut = nullptr);
+
+/// Marker indices hidden by `holdout` K (every K-th marker, 1-based).
+std::vector<int> holdoutMarkers(int numMarkers, int k);
+
+}  // namespace blendmap::core

@@ -1,0 +1,240 @@
+#include "core/pipeline/retarget_outputs.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace blendmap::core {
+
+namespace {
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+Json num(double v) {
+  return std::isfinite(v) ? Json(v) : Json();
+}
+}  // namespace
+
+namespace {
+// Pose sets of three to six poses (SolverKind::PoseSets): the pair columns hold the set's first two poses, then
+// pose_c, wc, pose_d, wd, ...; w0 = 1 - the sum of all weights.
+std::string poseSetLabelsCsvText(const Retargeter& r, const TakeSolution& solution) {
+  const auto& rig = r.rig();
+  const int k = solution.frames[0].sets.k;
+  std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb";
+  for (int q = 2; q < k; ++q) out += std::string(",pose_") + char('a' + q) + ",w" + char('a' + q);
+  out += "\n";
+  char buf[64];
+  for (int f = 0; f < r.numFrames(); ++f) {
+    const auto& s = solution.frames[f].sets;
+    for (int i = 0; i < r.numFeatures(); ++i) {
+      const int16_t* p = s.poses.data() + static_cast<size_t>(i) * k;
+      const float* w = s.weights.data() + static_cast<size_t>(i) * k;
+      double sum = 0.0;
+      for (int q = 0; q < k; ++q) sum += w[q];
+      out += std::to_string(r.take().frameNumbers[f]) + "," + r.take().markerNames[r.featureMarkers()[i]] + "," +
+             std::to_string(r.featureVertices()[i]) + "," + rig.poseNames[p[0]] + "," + rig.poseNames[p[1]];
+      std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%.6f", 1.0 - sum, w[0], w[1]);
+      out += buf;
+      for (int q = 2; q < k; ++q) {
+        std::snprintf(buf, sizeof buf, ",%.6f", w[q]);
+        out += "," + rig.poseNames[p[q]] + buf;
+      }
+      out += "\n";
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::string labelsCsvText(const Retargeter& r, const TakeSolution& solution) {
+  const auto& rig = r.rig();
+  const auto& take = r.take();
+  const auto& L = r.labels();
+  std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb\n";
+  if (solution.params.solver == SolverKind::Global)
+    // The global solve has no pose sets: one weight per pose for the whole face, written to curves.csv.
+    return "# solver global: no pose sets; the per-frame pose weights are curves.csv\n" + out;
+  if (!solution.frames.empty() && solution.frames[0].sets.k > 2) return poseSetLabelsCsvText(r, solution);
+  out.reserve(static_cast<size_t>(r.numFrames()) * r.numFeatures() * 64);
+  char buf[64];
+  for (int f = 0; f < r.numFrames(); ++f) {
+    const auto& w = solution.frames[f].weights;
+    for (int i = 0; i < r.numFeatures(); ++i) {
+      const int l = w.labels[i];
+      out += std::to_string(take.frameNumbers[f]);
+      out += ',';
+      out += take.markerNames[r.featureMarkers()[i]];
+      out += ',';
+      out += std::to_string(r.featureVertices()[i]);
+      out += ',';
+      out += rig.poseNames[L.poseA(l)];
+      out += ',';
+      out += rig.poseNames[L.poseB(l)];
+      std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%.6f\n", 1.0 - w.wa[i] - w.wb[i], w.wa[i], w.wb[i]);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+std::string curvesCsvText(const std::vector<std::string>& poseNames, const std::vector<int>& frameNumbers,
+                          const Eigen::MatrixXd& curves) {
+  std::string out = "frame";
+  for (const auto& n : poseNames) out += "," + n;
+  out += '\n';
+  char buf[32];
+  for (Eigen::Index f = 0; f < curves.rows(); ++f) {
+    out += std::to_string(frameNumbers[f]);
+    for (Eigen::Index p = 0; p < curves.cols(); ++p) {
+      std::snprintf(buf, sizeof buf, ",%.6f", curves(f, p));
+      out += buf;
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string curvesCsvText(const Retargeter& r, const Eigen::MatrixXd& curves) {
+  return curvesCsvText(r.rig().poseNames, r.take().frameNumbers, curves);
+}
+
+Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev, const ReportTimings& t) {
+  const TakeMetrics& m = ev.metrics;
+  const int nf = r.numFrames();
+  Json j = Json::object();
+  j.set("tool", "blendmap");
+  j.set("solver", solverName(s.params.solver));
+  j.set("ks", s.params.ks);
+  j.set("kt", s.params.kt);
+  j.set("frames", nf);
+  j.set("features", r.numFeatures());
+  j.set("labels", r.labels().size());
+  j.set("poses", r.rig().numPoses());
+  j.set("vertices", r.rig().numVertices());
+  j.set("rig", r.rig().source);
+  j.set("take", r.take().source);
+  j.set("fps", r.take().fps);
+  Json metrics = Json::object();
+  metrics.set("marker_rms", num(m.markerRms));
+  metrics.set("label_flips", num(m.labelFlips));
+  metrics.set("edge_discontinuity", num(m.edgeDiscontinuity));
+  metrics.set("poses_per_frame", num(m.posesPerFrame));
+  metrics.set("active_poses_per_frame", num(m.activePosesPerFrame));
+  metrics.set("active_pose_weight", kActivePoseWeight);
+  if (std::isfinite(m.heldoutMarkerRms)) metrics.set("heldout_marker_rms", m.heldoutMarkerRms);
+  if (m.hasTruth()) {
+    metrics.set("dense_rms", num(m.denseRms));
+    metrics.set("dense_rms_do_nothing", num(m.denseRmsDoNothing));
+    metrics.set("dense_rms_ratio", num(m.denseRmsDoNothing > 0 ? m.denseRms / m.denseRmsDoNothing : NAN));
+    metrics.set("jitter_ratio", num(m.jitterRatio));
+  }
+  j.set("metrics", metrics);
+  Json timings = Json::object();
+  timings.set("unary_ms_per_frame", nf ? t.unaryMs / nf : 0.0);
+  timings.set("solve_ms_per_frame", nf ? t.solveMs / nf : 0.0);
+  timings.set("blend_ms_per_frame", nf ? t.blendMs / nf : 0.0);
+  timings.set("load_ms", t.loadMs);
+  timings.set("setup_ms", t.setupMs);
+  timings.set("total_ms", t.totalMs);
+  j.set("timings", timings);
+  Json graph = Json::object();
+  graph.set("kind", graphKindName(r.setup().graph.kind));
+  graph.set("edges", r.graph().edges.size());
+  j.set("graph", graph);
+  const Alignment& a = r.alignment();
+  Json align = Json::object();
+  align.set("neutral_frame", r.take().frameNumbers[a.neutralFrameIndex]);
+  align.set("scale", a.scale);
+  align.set("neutral_rms", a.neutralRms);
+  Json stable = Json::array();
+  for (int mk : a.stableMarkers) stable.push(r.take().markerNames[mk]);
+  align.set("stable_markers", stable);
+  align.set("frames_without_stable_fit", a.framesWithoutStableFit);
+  align.set("expression_rounds", r.setup().alignment.expressionRounds);
+  if (!a.compensatedRms.empty()) {
+    double sum = 0;
+    for (double v : a.compensatedRms) sum += v;
+    align.set("compensated_rms_mean", sum / static_cast<double>(a.compensatedRms.size()));
+  }
+  j.set("alignment", align);
+  double meanSweeps = 0.0, convergedFraction = 0.0;
+  for (const auto& f : s.frames) meanSweeps += f.stats.sweeps, convergedFraction += f.stats.converged;
+  if (nf) meanSweeps /= nf, convergedFraction /= nf;
+  if (s.params.solver == SolverKind::Bp) {
+    Json bp = Json::object();
+    bp.set("max_sweeps", s.params.bp.maxSweeps);
+    bp.set("tolerance", s.params.bp.tolerance);
+    bp.set("damping", s.params.bp.damping);
+    bp.set("mean_sweeps", meanSweeps);
+    bp.set("converged_fraction", convergedFraction);
+    j.set("bp", bp);
+  }
+  if (s.params.solver == SolverKind::Global) {
+    Json g = Json::object();
+    g.set("temporal", s.params.global.temporal);
+    g.set("lower", s.params.global.lower);
+    g.set("upper", s.params.global.upper);
+    g.set("mean_iterations", meanSweeps);  // the solvers' per-frame iteration count (QP iterations for global)
+    g.set("converged_fraction", convergedFraction);
+    j.set("global", g);
+  }
+  Json perFrame = Json::array();
+  for (int f = 0; f < nf; ++f) {
+    const auto& e = s.frames[f].energy;
+    Json pf = Json::object();
+    pf.set("frame", r.take().frameNumbers[f]);
+    pf.set("energy", e.total());
+    pf.set("unary", e.unary);
+    pf.set("temporal", e.temporal);
+    pf.set("spatial", e.spatial);
+    if (f < static_cast<int>(m.frameFlips.size())) pf.set("flips", m.frameFlips[f]);
+    if (f < static_cast<int>(m.framePoses.size())) pf.set("poses", m.framePoses[f]);
+    if (f < static_cast<int>(m.frameActivePoses.size())) pf.set("active_poses", m.frameActivePoses[f]);
+    if (f < static_cast<int>(m.frameMarkerRms.size())) pf.set("marker_rms", num(m.frameMarkerRms[f]));
+    if (f < static_cast<int>(m.frameDenseRms.size())) pf.set("dense_rms", num(m.frameDenseRms[f]));
+    perFrame.push(pf);
+  }
+  j.set("per_frame", perFrame);
+  return j;
+}
+
+std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evaluation& ev, const ReportTimings& t) {
+  const TakeMetrics& m = ev.metrics;
+  const int nf = r.numFrames();
+  std::string out;
+  out += "blendmap retarget: " + solverName(s.params.solver) + "  k_s = " + fmt("%g", s.params.ks) +
+         "  k_t = " + fmt("%g", s.params.kt) + "\n";
+  out += "  rig     " + r.rig().source + "  (" + std::to_string(r.rig().numVertices()) + " vertices, " +
+         std::to_string(r.rig().numPoses()) + " poses, " + std::to_string(r.labels().size()) + " pose sets)\n";
+  out += "  take    " + r.take().source + "  (" + std::to_string(nf) + " frames at " + fmt("%g", r.take().fps) +
+         " fps, " + std::to_string(r.numFeatures()) + " features, " + std::to_string(r.graph().edges.size()) +
+         " graph edges)\n";
+  out += "  align   scale " + fmt("%.6g", r.alignment().scale) + ", neutral-frame RMS " +
+         fmt("%.4g", r.alignment().neutralRms) + " rig units, " + std::to_string(r.alignment().stableMarkers.size()) +
+         " stable markers\n";
+  out += "  marker RMS          " + fmt("%.5g", m.markerRms) + " rig units\n";
+  if (std::isfinite(m.heldoutMarkerRms))
+    out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units\n";
+  if (m.hasTruth()) {
+    out += "  dense RMS           " + fmt("%.5g", m.denseRms) + " rig units (do-nothing " +
+           fmt("%.5g", m.denseRmsDoNothing) + ", ratio " + fmt("%.3f", m.denseRms / m.denseRmsDoNothing) + ")\n";
+    out += "  jitter ratio        " + fmt("%.3f", m.jitterRatio) + "\n";
+  }
+  if (std::isfinite(m.labelFlips)) {
+    out += "  label flips         " + fmt("%.4f", m.labelFlips) + " per feature per frame\n";
+    out += "  edge discontinuity  " + fmt("%.4f", m.edgeDiscontinuity) + "\n";
+    out += "  poses per frame     " + fmt("%.2f", m.posesPerFrame) + "\n";
+  } else {
+    out += "  label flips         - (no pose sets: global solve)\n";
+  }
+  out += "  active poses        " + fmt("%.2f", m.activePosesPerFrame) + " per frame (weight > " +
+         fmt("%g", kActivePoseWeight) + ")\n";
+  out += "  time per frame      unary " + fmt("%.2f", nf ? t.unaryMs / nf : 0.0) + " ms, solve " +
+         fmt("%.2f", nf ? t.solveMs / nf : 0.0) + " ms, blend " + fmt("%.2f", nf ? t.blendMs / nf : 0.0) +
+         " ms (load " + fmt("%.0f", t.loadMs) + " ms, setup " + fmt("%.0f", t.setupMs) + " ms)\n";
+  return out;
+}
+
+}  // namespace blendmap::core
