@@ -1,5 +1,6 @@
 #include "core/demo/demo_scene.h"
 
+#include "core/demo/demo_performance.h"
 #include "core/demo/demo_rig.h"
 #include "core/synth/synth.h"
 

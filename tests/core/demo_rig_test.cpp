@@ -1,4 +1,4 @@
-// The embedded demo rig and demo performance (core/demo/demo_rig.h).
+// The embedded demo rig and demo performance (core/demo/demo_rig.h, demo_performance.h).
 
 #include "core/demo/demo_rig.h"
 
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/demo/demo_performance.h"
 #include "core/formats/rig_io.h"
 #include "support/test_support.h"
 
