@@ -156,9 +156,17 @@ size_t BpSolver::memoryBytes() const {
   return b;
 }
 
-double BpSolver::halfSweep(bool forward, float ks) {
+int BpSolver::effectiveThreads() const {
+  if (options_.threads > 0) return std::min(options_.threads, 256);
+  if (graph_.numFeatures() < kAutoThreadFeatures) return 1;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+double BpSolver::halfSweep(bool forward, float ks, int threads, int& ranOn) {
   const int nf = graph_.numFeatures();
-  if (options_.threads <= 1 || nf < 2) {
+  // The thread count resolved by solveFrame, not options_.threads: 0 means "all cores on large graphs".
+  if (threads <= 1 || nf < 2) {
+    ranOn = 1;
     double change = 0.0;
     if (forward)
       for (int i = 0; i < nf; ++i) sendMessages(i, ks, change, work_);
@@ -166,6 +174,7 @@ double BpSolver::halfSweep(bool forward, float ks) {
       for (int i = nf - 1; i >= 0; --i) sendMessages(i, ks, change, work_);
     return change;
   }
+  ranOn = pool_->size;
   std::fill(pool_->change.begin(), pool_->change.end(), 0.0);
   pool_->run(nf, forward ? &forwardPredecessors_ : &backwardPredecessors_,
              forward ? &forwardSuccessorStart_ : &backwardSuccessorStart_,
@@ -282,9 +291,7 @@ BpFrameStats BpSolver::solveFrame(const float* unary, const std::vector<int>& pr
   const size_t L = static_cast<size_t>(labels_.size());
   const bool temporal = !previous.empty() && kt != 0.0;
   const float k = static_cast<float>(kt);
-  const int threads = options_.threads > 0        ? std::min(options_.threads, 256)
-                      : nf >= kAutoThreadFeatures ? std::max(1, static_cast<int>(std::thread::hardware_concurrency()))
-                                                  : 1;
+  const int threads = effectiveThreads();
   if (threads > 1 && (!pool_ || pool_->size != threads)) {
     pool_.reset();
     pool_ = std::make_unique<Pool>(*this, threads, nf);
@@ -319,8 +326,8 @@ BpFrameStats BpSolver::solveFrame(const float* unary, const std::vector<int>& pr
   const float fks = static_cast<float>(ks);
   if (ks != 0.0 && !graph_.edges.empty()) {
     for (int s = 0; s < options_.maxSweeps; ++s) {
-      double change = halfSweep(true, fks);
-      change = std::max(change, halfSweep(false, fks));
+      double change = halfSweep(true, fks, threads, stats.sweepThreads);
+      change = std::max(change, halfSweep(false, fks, threads, stats.sweepThreads));
       stats.sweeps = s + 1;
       stats.change = change;
       if (visitor && !visitor->sweep(frameIndex, s, change)) throw Cancelled();

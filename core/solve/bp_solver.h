@@ -60,6 +60,9 @@ struct BpFrameStats {
   double change = 0.0;     ///< largest message change in the last sweep
   bool converged = false;  ///< change fell below the tolerance
   long messages = 0;       ///< messages computed (those skipped as unchanged not counted)
+  /// Threads the half-sweeps ran on: 1 for the serial loop, else the pool's size (BpOptions::threads resolved
+  /// against the graph's size). 0 when no sweep ran (k_s = 0 or no edges).
+  int sweepThreads = 0;
 };
 
 class BpSolver {
@@ -85,6 +88,9 @@ class BpSolver {
   const BpLayout& layout() const { return layout_; }
   /// Bytes held: messages, theta and the per-thread buffers.
   size_t memoryBytes() const;
+  /// The threads a solve of this graph runs on under options().threads: the value if positive, else every core
+  /// from kAutoThreadFeatures features on and 1 below.
+  int effectiveThreads() const;
 
   BpSolver(const BpSolver&) = delete;
   BpSolver& operator=(const BpSolver&) = delete;
@@ -102,8 +108,9 @@ class BpSolver {
   void beliefLanes(int i, float* out) const;
   void markAllDirty();
   void sendMessages(int i, float ks, double& change, Workspace& w);
-  /// One half-sweep (forward: index order) on options_.threads threads; returns the largest change.
-  double halfSweep(bool forward, float ks);
+  /// One half-sweep (forward: index order) on `threads` threads (the pool when more than one); returns the largest
+  /// change and sets `ranOn` to the threads it actually used (what BpFrameStats::sweepThreads reports).
+  double halfSweep(bool forward, float ks, int threads, int& ranOn);
   const LabelSet& labels_;
   const FeatureGraph& graph_;
   BpOptions options_;

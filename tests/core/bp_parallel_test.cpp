@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #include "core/model/feature_graph.h"
@@ -138,6 +139,39 @@ TEST(BpParallel, SkippingSavesWorkOnceMessagesSettle) {
   EXPECT_EQ(s2.messages, 30L * 2 * all.numMessages());
   EXPECT_LT(s.messages, s2.messages) << s.messages << " of " << s2.messages;
   std::printf("[ skip ] %ld of %ld messages sent over 30 sweeps\n", s.messages, s2.messages);
+}
+
+TEST(BpParallel, AutoThreadsUseThePoolOnLargeGraphs) {
+  // threads = 0 means every core from kAutoThreadFeatures features on: the sweeps must then run on the pool (they
+  // once ran serially whatever the count, because the sweep tested the option instead of the resolved count), and
+  // still give the serial result bitwise. Below the size they run on the calling thread.
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cores < 2) GTEST_SKIP() << "one hardware thread: threads = 0 resolves to 1";
+  Rng rng(23);
+  const LabelSet labels(4);
+  const int rows = 40, cols = (kAutoThreadFeatures + rows - 1) / rows;
+  const FeatureGraph large = graphFromEdges(rows * cols, meshLike(rows, cols));
+  const FeatureGraph small = graphFromEdges(6 * 7, meshLike(6, 7));
+  for (const FeatureGraph* graph : {&large, &small}) {
+    const int F = graph->numFeatures();
+    std::vector<std::vector<float>> unaries(3, std::vector<float>(static_cast<size_t>(F) * labels.size()));
+    for (auto& u : unaries)
+      for (float& x : u) x = static_cast<float>(rng.uniform(0, 2));
+    const std::vector<double> ks(unaries.size(), 0.3);
+    BpOptions serial;
+    serial.threads = 1;
+    BpOptions automatic = serial;
+    automatic.threads = 0;
+    const TakeRun one = solveTake(labels, *graph, unaries, ks, serial);
+    const TakeRun all = solveTake(labels, *graph, unaries, ks, automatic);
+    const int expected = F >= kAutoThreadFeatures ? cores : 1;
+    EXPECT_EQ(BpSolver(labels, *graph, automatic).effectiveThreads(), expected) << F << " features";
+    for (size_t f = 0; f < unaries.size(); ++f) {
+      EXPECT_EQ(one.stats[f].sweepThreads, 1) << F << " features, frame " << f;
+      EXPECT_EQ(all.stats[f].sweepThreads, expected) << F << " features, frame " << f;
+    }
+    expectSame(one, all, std::to_string(F) + " features, threads 0 against 1");
+  }
 }
 
 }  // namespace
