@@ -1,6 +1,15 @@
 # blendmap-studio: the interactive viewer and editor (issue #3).
-#   blendmap_studio_logic  everything but the window: documents, solve scheduling, colourings, legends, picking,
-#                          sessions, export (testable without GL: tests/studio/)
+#   blendmap_studio_logic  everything but the window (testable without GL: tests/studio/):
+#     studio_app            the entry point: the document's life, the per-frame update, sessions
+#     studio_actions        its ui::Actions, what the panels ask of it
+#     document, session     what is open (rig, take, map, Retargeter; loaded off the UI thread) and saved sessions
+#     solve_scheduler       incremental re-solves on a worker when the parameters change
+#     view_slot             one viewport's mesh, markers, colours and legend, rebuilt only when they changed
+#     face_coloring, color_maps, visibility   colourings and legends, the colour maps, the vertices in view
+#     timeline_model, curves_model, hover_inspector, inspector   what the Timeline, Curves and Inspector show
+#     map_editor            marker map corrections: undo, save, the rebuild queue, the overlay
+#     playback_clock, picking, view_description, export_job, cache_key   playback, picking, screenshot JSON,
+#                           export, cache keys
 #   blendmap-studio        main.cpp + studio_window.cpp: GLFW, Dear ImGui's GLFW/OpenGL3 backends, the GlRenderer
 find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED)

@@ -1,9 +1,15 @@
 #pragma once
-// The studio's logic, with no window: documents, the solve scheduler, playback, colourings, legends, picking,
-// sessions, autosave and export. It implements ui::Actions, which the panels call, and keeps the plain state the
-// panels edit (ViewState, PlaybackState, the parameters, the camera) plus the ui::StudioModel they display. The
-// window code (studio_window.cpp) owns GLFW, ImGui and the GlRenderer, calls update() once a frame, draws the panels
-// and then each viewport's content(); tests drive the same object with a NullRenderer or none at all.
+// The studio's logic, with no window: the entry point the window and the tests drive. It owns the document (loaded
+// and rebuilt off the UI thread), the solve scheduler, the viewports (view_slot.h), playback (playback_clock.h),
+// the marker map editor (map_editor.h), sessions, autosave and export, and keeps the plain state the panels edit
+// (ViewState, PlaybackState, the parameters, the camera) plus the ui::StudioModel they display (timeline_model.h,
+// curves_model.h, hover_inspector.h fill parts of it). It implements ui::Actions, the panels' façade onto all of
+// this (studio_actions.cpp). The window code (studio_window.cpp) owns GLFW, ImGui and the GlRenderer, calls
+// update() once a frame, draws the panels and then each viewport's content(); tests drive the same object with a
+// NullRenderer or none at all.
+//
+// studio_app.cpp holds the document's life (load, adopt, rebuild), the per-frame update and the sessions;
+// studio_actions.cpp the ui::Actions.
 
 #include <memory>
 #include <optional>
@@ -13,8 +19,11 @@
 #include "app/studio/color_maps.h"
 #include "app/studio/document.h"
 #include "app/studio/export_job.h"
+#include "app/studio/map_editor.h"
+#include "app/studio/playback_clock.h"
 #include "app/studio/session.h"
 #include "app/studio/solve_scheduler.h"
+#include "app/studio/view_slot.h"
 #include "core/util/json.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -43,40 +52,6 @@ struct StudioOptions {
   std::string startupMarker;
 };
 
-/// One map correction, for undo: take marker `marker` went from vertex `from` to vertex `to`.
-struct MapEdit {
-  int marker = -1;
-  int from = -1, to = -1;
-};
-
-/// One viewport's geometry, kept between frames; rebuilt only when what it shows changed.
-struct ViewSlot {
-  bool baseline = false;  ///< shows the independent baseline
-  render::MeshData mesh;
-  render::PointLayer targets, reconstructed;
-  render::LineLayer errors;
-  render::Points3f markerPositions;  ///< target markers (#M by 3, NaN missing), for picking
-  bool hasSolution = false;
-  // What the geometry and colours were built from.
-  const Document* builtDoc = nullptr;
-  int builtFrame = -1;
-  uint64_t builtRevision = 0;
-  uint64_t builtColoring = 0;
-  SolvedFrame current;           ///< the shown frame's solution and statistics
-  core::FrameSolution previous;  ///< frame - 1 (for label changes)
-  ui::ColorBar bar;
-  bool categorical = false;
-  // Map mode overlay: the selected marker and the last correction (old vertex -> new vertex).
-  // The legend counts over the face vertices visible in this viewport (visibility.h).
-  std::vector<char> visible;  ///< per vertex, as last computed
-  uint64_t builtLegendKey = 0;
-  double visibilityMs = 0.0;     ///< what the last visibility pass took
-  render::PointLayer mapHalo;    ///< a large yellow disc under the selected marker
-  render::PointLayer mapPoints;  ///< old vertex (red), new vertex (green), the selected marker's vertex (cyan)
-  render::LineLayer mapLines;
-  uint64_t builtMapKey = 0;
-};
-
 class StudioApp : public ui::Actions {
  public:
   explicit StudioApp(StudioOptions options);
@@ -90,7 +65,7 @@ class StudioApp : public ui::Actions {
 
   // The plain state the panels edit in place.
   ui::ViewState& view() { return view_; }
-  ui::PlaybackState& playback() { return playback_; }
+  ui::PlaybackState& playback() { return clock_.state(); }
   core::SolveParams& editParams() { return editParams_; }
   render::OrbitCamera& camera() { return camera_; }
   const ui::StudioModel& model() const { return model_; }
@@ -152,34 +127,37 @@ class StudioApp : public ui::Actions {
   void saveMap(const std::string& path) override;
 
   /// The map edits made so far, oldest first (what Undo walks back).
-  const std::vector<MapEdit>& mapHistory() const { return mapUndo_; }
+  const std::vector<MapEdit>& mapHistory() const { return mapEditor_.history(); }
   /// The document source with every map edit requested so far (the document in force may still be rebuilding).
   const DocumentSource& requestedSource() const;
   /// Each take marker's vertex with every requested edit.
   std::vector<int> requestedMarkerVertices() const;
   /// A rebuild for an edited map is running or queued.
-  bool rebuilding() const;
+  bool rebuilding() const { return mapEditor_.rebuilding(); }
 
  private:
+  // studio_app.cpp: the document's life and the per-frame update.
   void startLoad(const DocumentSource& source);
   void startRebuild(const DocumentSource& source);
   void adopt(std::unique_ptr<Document> doc, bool rebuilt = false);
+  void pollLoader();
   void applyStartupEdits();
-  void updateMapSlot(ViewSlot& slot);
-  void updateLegend(int view);
-  void updateMapModel();
-  void applySession(const Session& s, bool includeDocument);
-  void updateSlot(ViewSlot& slot);
+  void applySession(const Session& s);
+  void updateSlot(int view);
   void updateModels(double now);
   void updateInspector();
-  void fillTake(bool baseline, const std::vector<SolvedFrame>& frames, ui::SolverView& out);
+  void updateMapModel();
+  void pollExport();
+  void autosave(double now);
+  ui::SolverView& solverView(const ViewSlot& slot) { return slot.baseline ? model_.independent : model_.bp; }
+  // studio_actions.cpp.
+  void applyMapChange(const MapChange& change);
   void markUnsaved() { model_.unsaved = true; }
   void error(const std::string& message);
-  uint64_t coloringKey() const;
 
   StudioOptions options_;
   ui::ViewState view_;
-  ui::PlaybackState playback_;
+  PlaybackClock clock_;
   core::SolveParams params_, editParams_;
   render::OrbitCamera camera_;
   ui::StudioModel model_;
@@ -191,6 +169,7 @@ class StudioApp : public ui::Actions {
   PoseSetPalette palette_;
   ViewSlot slots_[2];
   std::vector<render::ViewRect> rects_;
+  MapEditor mapEditor_;
   ExportJob export_;
   std::optional<std::pair<core::SolverKind, std::string>> exportQueued_;
   std::optional<std::string> pngRequest_;
@@ -198,21 +177,13 @@ class StudioApp : public ui::Actions {
   std::string startupError_;
   bool startup_ = true;
   bool quit_ = false;
-  double now_ = 0.0, playAnchorTime_ = 0.0, lastAutosave_ = 0.0, lastModelUpdate_ = -1.0;
-  int playAnchorFrame_ = 0;
+  bool startupEditsDone_ = false;
+  double now_ = 0.0, lastAutosave_ = 0.0, lastModelUpdate_ = -1.0;
   uint64_t modelRevision_ = 0;
-  std::vector<int> pops_;
+  std::vector<int> pops_;  ///< frames where the shown solver's pose sets pop (N jumps to them)
   int hoverView_ = -1;
   float hoverX_ = 0, hoverY_ = 0;
   uint64_t inspectorKey_ = 0;
-  // Marker map editing.
-  std::vector<MapEdit> mapUndo_;
-  MapEdit mapShown_;                             ///< the correction drawn as old -> new (the last edit or undo)
-  std::optional<DocumentSource> rebuildQueued_;  ///< the latest edit while a rebuild runs: started when it ends
-  DocumentSource rebuildSource_;                 ///< what the running rebuild builds
-  bool rebuildRunning_ = false;
-  bool mapDirty_ = false;  ///< map edits not written to a map file
-  bool startupEditsDone_ = false;
 };
 
 }  // namespace blendmap::studio

@@ -1,0 +1,84 @@
+#include "app/studio/curves_model.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "app/studio/color_maps.h"
+
+namespace blendmap::studio {
+
+ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
+                            const std::vector<std::string>& featureNames, const std::vector<SolvedFrame>& primary,
+                            const std::vector<SolvedFrame>& baseline) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const bool showBaseline = view.mode == ui::ViewMode::Independent;
+  const std::vector<SolvedFrame>& shown = showBaseline ? baseline : primary;
+  const int nf = doc.numFrames();
+  ui::CurvesModel c;
+  const int P = doc.rig.numPoses();
+  auto seriesColor = [](int k) {
+    const Eigen::Vector3f v = PoseSetPalette::paletteColor(k);
+    return ui::Rgb{v.x(), v.y(), v.z()};
+  };
+  const core::LabelSet& labels = doc.labels();
+  if (view.selectedFeature >= 0 && view.selectedFeature < doc.numFeatures()) {
+    const int i = view.selectedFeature;
+    c.title = "weights of feature " + featureNames[i] + " (" + (showBaseline ? "independent" : "BP") + ")";
+    std::vector<float> peak(P, 0.0f);
+    for (const SolvedFrame& fr : shown)
+      if (fr.solution.solved) {
+        const int l = fr.solution.weights.labels[i];
+        peak[labels.poseA(l)] = std::max(peak[labels.poseA(l)], fr.solution.weights.wa[i] + 1e-6f);
+        peak[labels.poseB(l)] = std::max(peak[labels.poseB(l)], fr.solution.weights.wb[i] + 1e-6f);
+      }
+    std::vector<int> order;
+    for (int p = 0; p < P; ++p)
+      if (peak[p] > 0) order.push_back(p);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return peak[a] > peak[b]; });
+    if (order.size() > 8) order.resize(8);
+    for (size_t k = 0; k < order.size(); ++k) {
+      const int p = order[k];
+      std::vector<float> s(nf, kNaN);
+      for (int f = 0; f < nf; ++f) {
+        const auto& fs = shown[f].solution;
+        if (!fs.solved) continue;
+        const int l = fs.weights.labels[i];
+        s[f] = labels.poseA(l) == p ? fs.weights.wa[i] : (labels.poseB(l) == p ? fs.weights.wb[i] : 0.0f);
+      }
+      c.names.push_back(doc.rig.poseNames[p]);
+      c.colors.push_back(seriesColor(static_cast<int>(k)));
+      c.series.push_back(std::move(s));
+    }
+    return c;
+  }
+  std::vector<int> poses;
+  if (view.selectedPose >= 0 && view.selectedPose < P) {
+    poses.push_back(view.selectedPose);
+    c.title = "mean weight of " + doc.rig.poseNames[view.selectedPose] + " over the face: BP and baseline";
+  } else {
+    std::vector<float> peak(P, 0.0f);
+    for (const SolvedFrame& fr : primary)
+      if (fr.solution.solved && fr.stats.meanWeights.size() == P)
+        for (int p = 0; p < P; ++p) peak[p] = std::max(peak[p], fr.stats.meanWeights[p]);
+    for (int p = 0; p < P; ++p)
+      if (peak[p] > 0) poses.push_back(p);
+    std::sort(poses.begin(), poses.end(), [&](int a, int b) { return peak[a] > peak[b]; });
+    if (poses.size() > 6) poses.resize(6);
+    c.title = "mean pose weights over the face (BP), the six largest";
+  }
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const int p = poses[k];
+    for (int which = 0; which < (poses.size() == 1 ? 2 : 1); ++which) {
+      const std::vector<SolvedFrame>& src = which == 0 ? primary : baseline;
+      std::vector<float> s(nf, kNaN);
+      for (int f = 0; f < nf; ++f)
+        if (src[f].solution.solved && src[f].stats.meanWeights.size() == P) s[f] = src[f].stats.meanWeights[p];
+      c.names.push_back(doc.rig.poseNames[p] + (poses.size() == 1 ? (which ? " (baseline)" : " (BP)") : ""));
+      c.colors.push_back(seriesColor(static_cast<int>(k + which)));
+      c.series.push_back(std::move(s));
+    }
+  }
+  return c;
+}
+
+}  // namespace blendmap::studio
