@@ -17,12 +17,7 @@ class IctLiveLink : public ::testing::Test {
     data = blendmap::test::sharedDataDir();
     if (data.empty()) return;
     dir = new blendmap::test::TempDir("blendmap-ict");
-    // The setting of method.md's table: 100 markers on moving face vertices, 0.3 mm noise, 1% occlusion, head
-    // motion, a millimetre take.
-    auto r = runCli("synth --rig '" + data + "/ict-facekit' --curves '" + data + "/livelink/take_60fps.csv' --out '" +
-                    dir->str("take") +
-                    "' --markers 100 --candidates 0-9408 --noise 0.03 --occlusion 0.01 --head-motion --unit-scale 10 "
-                    "--seed 1 --quiet");
+    auto r = blendmap::test::synthWorkedExample(data, dir->str("take"));
     synthOk = r.exitCode == 0;
     synthOutput = r.output;
   }

@@ -27,10 +27,7 @@ class WorkedExample : public ::testing::TestWithParam<std::string> {
     data = blendmap::test::sharedDataDir();
     if (data.empty()) return;
     dir = new blendmap::test::TempDir("blendmap-worked");
-    auto r = runCli("synth --rig '" + data + "/ict-facekit' --curves '" + data + "/livelink/take_60fps.csv' --out '" +
-                    dir->str("take") +
-                    "' --markers 100 --candidates 0-9408 --noise 0.03 --occlusion 0.01 --head-motion --unit-scale 10 "
-                    "--seed 1 --quiet");
+    auto r = blendmap::test::synthWorkedExample(data, dir->str("take"));
     synthOk = r.exitCode == 0;
     synthOutput = r.output;
     reference = new Json(Json::parseFile(blendmap::test::sourceDir() + "/tests/data/worked_example_reference.json"));

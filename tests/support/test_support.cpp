@@ -46,6 +46,13 @@ CommandResult runCli(const std::string& args) {
   return runCommand(std::string("'") + BLENDMAP_CLI + "' " + args);
 }
 
+CommandResult synthWorkedExample(const std::string& data, const std::string& outDir) {
+  return runCli("synth --rig '" + data + "/ict-facekit' --curves '" + data + "/livelink/take_60fps.csv' --out '" +
+                outDir +
+                "' --markers 100 --candidates 0-9408 --noise 0.03 --occlusion 0.01 --head-motion --unit-scale 10 "
+                "--seed 1 --quiet");
+}
+
 std::string sharedDataDir() {
   // ../shared/data beside the project's root, unless BLENDMAP_SHARED_DATA points elsewhere (a clone in another
   // place can still run the real-data tests).

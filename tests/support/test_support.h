@@ -35,6 +35,11 @@ CommandResult runCli(const std::string& args);
 /// Runs any shell command, capturing stdout+stderr.
 CommandResult runCommand(const std::string& command);
 
+/// Makes the README's worked-example take in `outDir` with `blendmap synth`: ICT-FaceKit driven by the real Live Link
+/// recording, 100 markers on face vertices 0-9408, 0.3 mm noise, 1% occlusion, head motion, a millimetre take
+/// (method.md's table). `data` is sharedDataDir().
+CommandResult synthWorkedExample(const std::string& data, const std::string& outDir);
+
 /// ../shared/data (or $BLENDMAP_SHARED_DATA), or "" when absent (tests then GTEST_SKIP with a message).
 std::string sharedDataDir();
 /// Path of the project's source tree.
