@@ -1,8 +1,8 @@
 #pragma once
-// The studio's window layout and panels, immediate mode (Dear ImGui): a menu bar; Parameters, View and Inspector
-// on the left; the pose-set legend on the right; the timeline and the curves at the bottom; metrics and colour
-// bars over the viewports. Panels edit the plain state they are given and call ui::Actions when a widget reports a
-// change; they compute nothing themselves. Returns where the 3-D viewports go, which the window then draws.
+// The studio's window, immediate mode (Dear ImGui): drawStudioUi lays the panels out (layout.h), draws each of them
+// (panels.h, one file per panel, sharing widgets.h) and handles the keyboard and the viewports' mouse (input.h).
+// Panels edit the plain state they are given and call ui::Actions when a widget reports a change; they compute
+// nothing themselves. It returns where the 3-D viewports go, which the window then draws.
 
 #include <vector>
 
@@ -11,6 +11,7 @@
 #include "render/renderer.h"
 #include "ui/actions.h"
 #include "ui/file_browser.h"
+#include "ui/layout.h"
 #include "ui/studio_model.h"
 #include "ui/ui_state.h"
 
@@ -27,13 +28,6 @@ struct StudioUi {
   Actions* actions = nullptr;
   int numViews = 1;
   bool interactive = true;  ///< false for headless screenshots: no mouse or keyboard handling
-};
-
-/// Layout constants (pixels).
-struct LayoutOptions {
-  float leftWidth = 330.0f;     ///< Parameters, View, Inspector
-  float rightWidth = 300.0f;    ///< legend
-  float bottomHeight = 250.0f;  ///< timeline and curves
 };
 
 /// Draws the whole UI for a window of `width` by `height` pixels and handles the keyboard and the viewports' mouse.
