@@ -4,8 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
-#include "core/math/bounded_qp.h"
+#include "core/align/pose_weight_fit.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {
@@ -71,7 +72,8 @@ Eigen::Isometry3d robustRigid(const Eigen::MatrixXd& src, const Eigen::MatrixXd&
   rms = std::sqrt(res.squaredNorm() / std::max<Eigen::Index>(1, res.size()));
   return T;
 }
-// Alternating head pose / expression fit on the markers of one frame (AlignmentOptions::expressionRounds).
+// Alternating head pose / expression fit on the markers of one frame (AlignmentOptions::expressionRounds): the
+// expression is the global weight fit (pose_weight_fit.h, the global solver's) on the compensation markers.
 class ExpressionCompensation {
  public:
   ExpressionCompensation(const Rig& rig, const std::vector<int>& markerVertices, const std::vector<bool>& excluded,
@@ -84,24 +86,18 @@ class ExpressionCompensation {
     const size_t cap = static_cast<size_t>(std::max(4, options.expressionMaxMarkers));
     const double stride = all.size() > cap ? static_cast<double>(all.size()) / static_cast<double>(cap) : 1.0;
     for (double k = 0; k < static_cast<double>(all.size()); k += stride) markers_.push_back(all[size_t(k)]);
-    const int P = rig.numPoses();
-    basis_.resize(markers_.size());
+    std::vector<int> vertices;
     base_.resize(static_cast<Eigen::Index>(markers_.size()), 3);
-    H_ = Eigen::MatrixXd::Zero(P, P);
     for (size_t k = 0; k < markers_.size(); ++k) {
       const int m = markers_[k], v = markerVertices[m];
-      Eigen::MatrixXd B(3, P);
-      for (int p = 0; p < P; ++p) B.col(p) = rig.deltas[p].row(v).transpose();
-      basis_[k] = B;
-      H_.noalias() += B.transpose() * B;
+      vertices.push_back(v);
       // Where the marker sits with no expression: the displacement reference (rig vertex or aligned neutral frame).
       base_.row(static_cast<Eigen::Index>(k)) = options.reference == DisplacementReference::RigNeutral
                                                     ? Eigen::RowVector3d(rig.neutral.row(v))
                                                     : Eigen::RowVector3d(reference.row(m));
     }
-    lo_ = Eigen::VectorXd::Zero(P);
-    hi_ = Eigen::VectorXd::Ones(P);
-    w_ = Eigen::VectorXd::Zero(P);
+    fit_.emplace(rig, vertices);
+    w_ = Eigen::VectorXd::Zero(rig.numPoses());
   }
 
   bool active() const { return markers_.size() >= 4; }
@@ -110,29 +106,22 @@ class ExpressionCompensation {
   // fitted to them; `rms` receives the residual after the last round.
   Eigen::Isometry3d refine(int f, const Take& take, const Eigen::MatrixXd& A, double& rms) {
     std::vector<int> use;  // indices into markers_
-    Eigen::MatrixXd H = H_;
-    for (size_t k = 0; k < markers_.size(); ++k) {
-      if (take.present(f, markers_[k]))
-        use.push_back(static_cast<int>(k));
-      else
-        H.noalias() -= basis_[k].transpose() * basis_[k];
-    }
+    for (size_t k = 0; k < markers_.size(); ++k)
+      if (take.present(f, markers_[k])) use.push_back(static_cast<int>(k));
     Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
     rms = 0.0;
     if (use.size() < 4) return S;
     Eigen::MatrixXd X(use.size(), 3), Y(use.size(), 3);
     for (size_t i = 0; i < use.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = A.row(markers_[use[i]]);
+    // Target displacements of all compensation markers, NaN where the marker is missing in this frame.
+    Eigen::MatrixXd R = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(markers_.size()), 3, std::nan(""));
     for (int round = 0; round < options_.expressionRounds; ++round) {
       const Eigen::MatrixXd Xs = (X * S.linear().transpose()).rowwise() + S.translation().transpose();
-      Eigen::VectorXd g = Eigen::VectorXd::Zero(H.rows());
+      for (size_t i = 0; i < use.size(); ++i) R.row(use[i]) = Xs.row(static_cast<Eigen::Index>(i)) - base_.row(use[i]);
+      fit_->fit(R, nullptr, PoseWeightFitOptions{}, w_);  // warm-started from the previous frame
       for (size_t i = 0; i < use.size(); ++i) {
         const auto k = static_cast<Eigen::Index>(use[i]);
-        g.noalias() += basis_[use[i]].transpose() * (Xs.row(static_cast<Eigen::Index>(i)) - base_.row(k)).transpose();
-      }
-      solveBoundedQp(H, g, lo_, hi_, w_);  // warm-started from the previous frame
-      for (size_t i = 0; i < use.size(); ++i) {
-        const auto k = static_cast<Eigen::Index>(use[i]);
-        Y.row(static_cast<Eigen::Index>(i)) = base_.row(k) + (basis_[use[i]] * w_).transpose();
+        Y.row(static_cast<Eigen::Index>(i)) = base_.row(k) + (fit_->basis(use[i]) * w_).transpose();
       }
       S = robustRigid(X, Y, options_.outlierFactor, floor_, rms);
     }
@@ -142,11 +131,10 @@ class ExpressionCompensation {
  private:
   const AlignmentOptions& options_;
   double floor_;
-  std::vector<int> markers_;            ///< take markers taking part
-  std::vector<Eigen::MatrixXd> basis_;  ///< per such marker: 3 by P pose displacements at its vertex
-  Eigen::MatrixXd base_;                ///< per such marker: its position with no expression (rig space)
-  Eigen::MatrixXd H_;                   ///< sum of basis^T basis over all of them
-  Eigen::VectorXd lo_, hi_, w_;
+  std::vector<int> markers_;          ///< take markers taking part
+  Eigen::MatrixXd base_;              ///< per such marker: its position with no expression (rig space)
+  std::optional<PoseWeightFit> fit_;  ///< the weight fit on their vertices (when active)
+  Eigen::VectorXd w_;                 ///< the last frame's weights: the warm start
 };
 
 }  // namespace

@@ -10,11 +10,14 @@
 // and sigma^2 the cost normalisation of method.md (the same one the local costs use, so lambda_t is unit-free like
 // k_t). The temporal term is optional (lambda_t = 0 by default) and causal: w_prev is the previous frame's solution.
 // A small dense box-constrained QP (n - 1 unknowns; ICT-FaceKit: 57) solved exactly by bounded_qp.h, warm-started
-// from the previous frame. The blended mesh is Rig::evaluate(w). Pose sets, labels and flips do not apply.
+// from the previous frame. The fit itself is align/pose_weight_fit.h, which expression-compensated alignment uses
+// too; this class adds the method's normalisation and the solver's options. The blended mesh is Rig::evaluate(w).
+// Pose sets, labels and flips do not apply.
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/align/pose_weight_fit.h"
 #include "core/formats/rig.h"
 #include "core/math/bounded_qp.h"
 
@@ -42,13 +45,11 @@ class GlobalSolver {
                             const GlobalSolveOptions& options, Eigen::VectorXd& w, double* dataCost = nullptr,
                             double* temporalCost = nullptr) const;
 
-  int numPoses() const { return numPoses_; }
+  int numPoses() const { return fit_.numPoses(); }
 
  private:
-  int numPoses_ = 0;
   double sigma2_ = 1.0;
-  std::vector<Eigen::MatrixXd> D_;  ///< per feature: 3 by P pose displacements at its vertex
-  Eigen::MatrixXd Hfull_;           ///< sum over all features of D^T D (P by P)
+  PoseWeightFit fit_;  ///< on the feature vertices
 };
 
 /// Number of weights above `threshold`.
