@@ -1,7 +1,12 @@
+# Colour maps and palettes of the studio and the eval figures: a layer of its own that sees nothing else (no core,
+# no GL, no ImGui), linked by both.
+blendmap_folder_sources(PALETTE_SOURCES app/palette)
+blendmap_layer(palette FOLDER app/palette SOURCES ${PALETTE_SOURCES})
+
 # The `blendmap` command line.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
 add_executable(blendmap ${CLI_SOURCES})
-target_link_libraries(blendmap PRIVATE blendmap::core)
+target_link_libraries(blendmap PRIVATE blendmap::core blendmap::palette)
 
 # The interactive studio (GLFW + Dear ImGui + OpenGL 3.3), issue #3.
 if(BLENDMAP_BUILD_STUDIO)

@@ -6,6 +6,7 @@
 
 #include "app/eval/face_render.h"
 #include "app/eval/plot.h"
+#include "app/palette/palette.h"
 
 namespace blendmap::app {
 
@@ -49,7 +50,7 @@ Image renderPoseSets(const core::Retargeter& r, const core::TakeSolution& sol, i
   std::vector<Rgb> colors(rig.numVertices(), Rgb{200, 200, 200});
   for (int v = first; v <= last; ++v) {
     const int i = r.blender().dominantFeature(v);
-    if (i >= 0) colors[v] = hashColor(mask[i]);
+    if (i >= 0) colors[v] = palette::hashColor(mask[i]);
   }
   Eigen::MatrixXd mesh;
   r.blendFrame(fs, mesh);
@@ -98,7 +99,7 @@ std::vector<std::string> writeTakeFigures(const EvalTake& take, const std::vecto
     for (const auto& fam : families) {
       PlotSeries s;
       s.name = fam;
-      s.color = paletteColor(c++);
+      s.color = palette::lineColor(c++);
       bool global = false;
       for (const auto& r : runs) {
         if (r.variant.family != fam || !r.error.empty()) continue;
@@ -135,7 +136,7 @@ std::vector<std::string> writeTakeFigures(const EvalTake& take, const std::vecto
       if (!r || !r->error.empty()) continue;
       PlotSeries s;
       s.name = name;
-      s.color = paletteColor(c++);
+      s.color = palette::lineColor(c++);
       s.markers = false;
       s.thickness = 1.2;
       const std::vector<double>& y = take.truth.empty() ? r->frameHeldout : r->metrics.frameDenseRms;

@@ -94,38 +94,4 @@ void Image::writePng(const std::string& path) const {
     throw core::Error(path + ": cannot write the PNG (is the folder writable?)");
 }
 
-Rgb paletteColor(int i) {
-  static const Rgb p[] = {{31, 119, 180},  {214, 39, 40},  {44, 160, 44},   {255, 127, 14},
-                          {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
-                          {188, 189, 34},  {23, 190, 207}, {0, 0, 0},       {120, 0, 160},
-                          {0, 110, 90},    {200, 160, 0},  {90, 40, 0},     {0, 60, 160}};
-  constexpr int n = sizeof p / sizeof p[0];
-  return p[((i % n) + n) % n];
-}
-
-Rgb hashColor(uint64_t key) {
-  uint64_t h = key * 0x9E3779B97F4A7C15ull;
-  h ^= h >> 29;
-  h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 32;
-  const double hue = (h % 3600) / 10.0, s = 0.55 + 0.3 * ((h >> 12) % 100) / 100.0,
-               v = 0.75 + 0.2 * ((h >> 20) % 100) / 100.0;
-  const double c = v * s, hp = hue / 60.0, x = c * (1 - std::fabs(std::fmod(hp, 2.0) - 1)), m = v - c;
-  double r = 0, g = 0, b = 0;
-  if (hp < 1)
-    r = c, g = x;
-  else if (hp < 2)
-    r = x, g = c;
-  else if (hp < 3)
-    g = c, b = x;
-  else if (hp < 4)
-    g = x, b = c;
-  else if (hp < 5)
-    r = x, b = c;
-  else
-    r = c, b = x;
-  auto u = [&](double t) { return static_cast<uint8_t>(std::lround(255 * (t + m))); };
-  return {u(r), u(g), u(b)};
-}
-
 }  // namespace blendmap::app

@@ -1,17 +1,18 @@
 #pragma once
 // A small RGB raster for the evaluation plots and face renderings, with the drawing primitives they need: lines with
 // thickness, filled circles and rectangles, text (stb_easy_font's 8-pixel vector font, drawn at integer scales), and
-// PNG output (stb_image_write, Debian libstb-dev). Coordinates are pixels, origin top left.
+// PNG output (stb_image_write, Debian libstb-dev). Coordinates are pixels, origin top left. Colours are 8-bit; the
+// palettes are app/palette's.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "app/palette/palette.h"
+
 namespace blendmap::app {
 
-struct Rgb {
-  uint8_t r = 0, g = 0, b = 0;
-};
+using Rgb = palette::Rgb8;
 
 class Image {
  public:
@@ -40,10 +41,5 @@ class Image {
   int w_, h_;
   std::vector<uint8_t> rgb_;
 };
-
-/// A palette of distinguishable colours (i-th entry, cycling).
-Rgb paletteColor(int i);
-/// A colour for any 64-bit key (pose sets): a hue from its hash, fixed saturation and value.
-Rgb hashColor(uint64_t key);
 
 }  // namespace blendmap::app

@@ -5,7 +5,7 @@
 #     document, session     what is open (rig, take, map, Retargeter; loaded off the UI thread) and saved sessions
 #     solve_scheduler       incremental re-solves on a worker when the parameters change
 #     view_slot             one viewport's mesh, markers, colours and legend, rebuilt only when they changed
-#     face_coloring, color_maps, visibility   colourings and legends, the colour maps, the vertices in view
+#     face_coloring, visibility   colourings (colours from app/palette) and legends, the vertices in view
 #     timeline_model, curves_model, hover_inspector, inspector   what the Timeline, Curves and Inspector show
 #     map_editor            marker map corrections: undo, save, the rebuild queue, the overlay
 #     playback_clock, picking, view_description, export_job, cache_key   playback, picking, screenshot JSON,
@@ -21,7 +21,7 @@ list(REMOVE_ITEM STUDIO_LOGIC_SOURCES ${STUDIO_WINDOW_SOURCES})
 add_library(blendmap_studio_logic STATIC ${STUDIO_LOGIC_SOURCES})
 add_library(blendmap::studio_logic ALIAS blendmap_studio_logic)
 target_include_directories(blendmap_studio_logic PUBLIC ${BLENDMAP_ROOT})
-target_link_libraries(blendmap_studio_logic PUBLIC blendmap::ui blendmap::render blendmap::core)
+target_link_libraries(blendmap_studio_logic PUBLIC blendmap::ui blendmap::render blendmap::core blendmap::palette)
 
 add_executable(blendmap-studio ${STUDIO_WINDOW_SOURCES})
 target_link_libraries(blendmap-studio PRIVATE blendmap::studio_logic glfw OpenGL::GL ${CMAKE_DL_LIBS})

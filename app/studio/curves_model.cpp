@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "app/studio/color_maps.h"
+#include "app/palette/palette.h"
 
 namespace blendmap::studio {
 
@@ -16,10 +16,6 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
   const int nf = doc.numFrames();
   ui::CurvesModel c;
   const int P = doc.rig.numPoses();
-  auto seriesColor = [](int k) {
-    const Eigen::Vector3f v = PoseSetPalette::paletteColor(k);
-    return ui::Rgb{v.x(), v.y(), v.z()};
-  };
   const core::LabelSet& labels = doc.labels();
   if (view.selectedFeature >= 0 && view.selectedFeature < doc.numFeatures()) {
     const int i = view.selectedFeature;
@@ -46,7 +42,7 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
         s[f] = labels.poseA(l) == p ? fs.weights.wa[i] : (labels.poseB(l) == p ? fs.weights.wb[i] : 0.0f);
       }
       c.names.push_back(doc.rig.poseNames[p]);
-      c.colors.push_back(seriesColor(static_cast<int>(k)));
+      c.colors.push_back(palette::categorical(static_cast<int>(k)));
       c.series.push_back(std::move(s));
     }
     return c;
@@ -74,7 +70,7 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
       for (int f = 0; f < nf; ++f)
         if (src[f].solution.solved && src[f].stats.meanWeights.size() == P) s[f] = src[f].stats.meanWeights[p];
       c.names.push_back(doc.rig.poseNames[p] + (poses.size() == 1 ? (which ? " (baseline)" : " (BP)") : ""));
-      c.colors.push_back(seriesColor(static_cast<int>(k + which)));
+      c.colors.push_back(palette::categorical(static_cast<int>(k + which)));
       c.series.push_back(std::move(s));
     }
   }

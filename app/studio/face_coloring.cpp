@@ -7,32 +7,29 @@
 namespace blendmap::studio {
 
 namespace {
-void setRow(render::Points3f& c, int v, const Eigen::Vector3f& rgb) {
-  c.row(v) = rgb.transpose();
+void setRow(render::Points3f& c, int v, const palette::Color& rgb) {
+  c.row(v) = colorRow(rgb);
 }
 
-ui::ColorBar makeBar(const std::string& title, double lo, double hi, Eigen::Vector3f (*map)(float)) {
+ui::ColorBar makeBar(const std::string& title, double lo, double hi, palette::Color (*map)(float)) {
   ui::ColorBar bar;
   bar.visible = true;
   bar.title = title;
   bar.min = lo;
   bar.max = hi;
-  for (int k = 0; k <= 32; ++k) {
-    const Eigen::Vector3f c = map(k / 32.0f);
-    bar.colors.push_back({c.x(), c.y(), c.z()});
-  }
+  for (int k = 0; k <= 32; ++k) bar.colors.push_back(map(k / 32.0f));
   return bar;
 }
 }  // namespace
 
-ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, PoseSetPalette& palette) {
+ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, palette::PoseSetPalette& palette) {
   const Document& doc = *in.doc;
   const core::FrameSolution& sol = *in.solution;
   const core::LabelSet& labels = doc.labels();
   const int nv = doc.rig.numVertices();
   ColoringResult out;
   out.colors.resize(nv, 3);
-  const Eigen::Vector3f skin = skinColor();
+  const palette::Color skin = palette::skinColor();
   for (int v = 0; v < nv; ++v) setRow(out.colors, v, skin);
 
   switch (coloring.kind) {
@@ -48,7 +45,7 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
     }
     case ui::ColoringKind::Flips: {
       out.categorical = true;
-      const Eigen::Vector3f same(0.55f, 0.57f, 0.62f), changed(0.92f, 0.16f, 0.12f), first(0.45f, 0.55f, 0.75f);
+      const palette::Color same{0.55f, 0.57f, 0.62f}, changed{0.92f, 0.16f, 0.12f}, first{0.45f, 0.55f, 0.75f};
       for (int v = 0; v < nv; ++v) {
         const int i = doc.owner[v];
         if (i < 0 || !doc.isFace[v]) continue;
@@ -63,8 +60,8 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
       const int pose = doc.rig.poseIndex(coloring.pose);
       if (pose < 0) break;
       const Eigen::VectorXf field = doc.retargeter->blender().poseWeightField(labels, sol.weights, pose);
-      for (int v = 0; v < nv; ++v) setRow(out.colors, v, viridis(field[v]));
-      out.bar = makeBar("W(" + coloring.pose + ")", 0.0, 1.0, viridis);
+      for (int v = 0; v < nv; ++v) setRow(out.colors, v, palette::viridis(field[v]));
+      out.bar = makeBar("W(" + coloring.pose + ")", 0.0, 1.0, palette::viridis);
       break;
     }
     case ui::ColoringKind::Error: {
@@ -74,17 +71,17 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
         const Eigen::MatrixXd& truth = doc.truth[in.frame];
         for (int v = 0; v < nv; ++v) {
           const Eigen::Vector3d d = in.mesh->row(v).cast<double>().transpose() - truth.row(v).transpose();
-          setRow(out.colors, v, errorRamp(static_cast<float>(d.norm() / scale)));
+          setRow(out.colors, v, palette::errorRamp(static_cast<float>(d.norm() / scale)));
         }
-        out.bar = makeBar("error vs truth (rig units)", 0.0, scale, errorRamp);
+        out.bar = makeBar("error vs truth (rig units)", 0.0, scale, palette::errorRamp);
       } else if (in.stats && in.stats->featureError.size() == doc.numFeatures()) {
         for (int v = 0; v < nv; ++v) {
           const int i = doc.owner[v];
           if (i < 0 || !doc.isFace[v]) continue;
           const float e = in.stats->featureError[i];
-          if (std::isfinite(e)) setRow(out.colors, v, errorRamp(static_cast<float>(e / scale)));
+          if (std::isfinite(e)) setRow(out.colors, v, palette::errorRamp(static_cast<float>(e / scale)));
         }
-        out.bar = makeBar("marker error (rig units)", 0.0, scale, errorRamp);
+        out.bar = makeBar("marker error (rig units)", 0.0, scale, palette::errorRamp);
       }
       break;
     }
@@ -93,7 +90,7 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
 }
 
 std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
-                                           PoseSetPalette& palette, const std::vector<char>* visible,
+                                           palette::PoseSetPalette& palette, const std::vector<char>* visible,
                                            ui::LegendScope* scope) {
   const core::LabelSet& labels = doc.labels();
   const bool haveArea = doc.vertexArea.size() == doc.owner.size();
@@ -127,10 +124,7 @@ std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::Fram
   std::sort(out.begin(), out.end(), [](const ui::LegendEntry& a, const ui::LegendEntry& b) {
     return a.coverage != b.coverage ? a.coverage > b.coverage : a.label < b.label;
   });
-  for (auto& e : out) {
-    const Eigen::Vector3f c = palette.color(e.label);
-    e.color = {c.x(), c.y(), c.z()};
-  }
+  for (auto& e : out) e.color = palette.color(e.label);
   if (scope) {
     scope->inView = visible != nullptr;
     scope->visibleShare = whole > 0.0 ? shown / whole : 0.0;

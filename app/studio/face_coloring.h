@@ -7,9 +7,10 @@
 // visible face's area (Document::vertexArea over the face vertices a viewport shows, visibility.h) whose owner uses
 // the set; without a visibility mask, of the whole face.
 
+#include <Eigen/Core>
 #include <vector>
 
-#include "app/studio/color_maps.h"
+#include "app/palette/palette.h"
 #include "app/studio/document.h"
 #include "app/studio/solve_scheduler.h"
 #include "render/mesh_data.h"
@@ -17,6 +18,11 @@
 #include "ui/ui_state.h"
 
 namespace blendmap::studio {
+
+/// A palette colour as a row of a colour matrix (render::Points3f).
+inline Eigen::RowVector3f colorRow(const palette::Color& c) {
+  return {c[0], c[1], c[2]};
+}
 
 struct ColoringInputs {
   const Document* doc = nullptr;
@@ -35,12 +41,12 @@ struct ColoringResult {
 };
 
 /// Colours the face. Pose-set colours come from (and are added to) `palette`.
-ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, PoseSetPalette& palette);
+ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, palette::PoseSetPalette& palette);
 
 /// The pose sets over the visible face (`visible`: per vertex, may be null for the whole face) with their coverage,
 /// largest first; colours from `palette`. `scope` (may be null) receives what was counted over.
 std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
-                                           PoseSetPalette& palette, const std::vector<char>* visible = nullptr,
+                                           palette::PoseSetPalette& palette, const std::vector<char>* visible = nullptr,
                                            ui::LegendScope* scope = nullptr);
 
 }  // namespace blendmap::studio

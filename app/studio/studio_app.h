@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "app/studio/color_maps.h"
+#include "app/palette/palette.h"
 #include "app/studio/document.h"
 #include "app/studio/export_job.h"
 #include "app/studio/map_editor.h"
@@ -166,7 +166,7 @@ class StudioApp : public ui::Actions {
   DocumentLoader loader_;
   std::unique_ptr<Document> doc_;
   std::unique_ptr<SolveScheduler> scheduler_;
-  PoseSetPalette palette_;
+  palette::PoseSetPalette palette_;
   ViewSlot slots_[2];
   std::vector<render::ViewRect> rects_;
   MapEditor mapEditor_;

@@ -104,7 +104,7 @@ ui::FrameMetrics slotFrameMetrics(const ViewSlot& slot) {
 }
 
 bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& view, int frame,
-                      PoseSetPalette& palette) {
+                      palette::PoseSetPalette& palette) {
   const uint64_t ck = coloringKey(view);
   if (slot.builtColoring == ck) return false;
   if (slot.hasSolution) {
@@ -129,9 +129,9 @@ bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& 
   const int np = static_cast<int>(slot.targets.positions.rows());
   for (int k = 0; k < np; ++k) {
     const float e = (slot.errors.positions.row(2 * k + 1) - slot.errors.positions.row(2 * k)).norm();
-    const Eigen::Vector3f c = errorRamp(static_cast<float>(e / std::max(view.errorScale, 1e-12)));
-    slot.errors.colors.row(2 * k) = c.transpose();
-    slot.errors.colors.row(2 * k + 1) = c.transpose();
+    const Eigen::RowVector3f c = colorRow(palette::errorRamp(static_cast<float>(e / std::max(view.errorScale, 1e-12))));
+    slot.errors.colors.row(2 * k) = c;
+    slot.errors.colors.row(2 * k + 1) = c;
   }
   slot.errors.dirty |= render::kDirtyColors;
   slot.builtColoring = ck;
@@ -139,7 +139,7 @@ bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& 
 }
 
 void updateSlotLegend(ViewSlot& slot, const Document& doc, const render::OrbitCamera& camera,
-                      const render::ViewRect& rect, PoseSetPalette& palette, ui::SolverView& sv) {
+                      const render::ViewRect& rect, palette::PoseSetPalette& palette, ui::SolverView& sv) {
   if (!slot.hasSolution) {
     sv.legend.clear();
     sv.legendScope = ui::LegendScope{};

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "app/studio/color_maps.h"
+#include "app/palette/palette.h"
 #include "app/studio/document.h"
 #include "app/studio/solve_scheduler.h"
 #include "render/camera.h"
@@ -62,12 +62,12 @@ ui::FrameMetrics slotFrameMetrics(const ViewSlot& slot);
 /// Recolours the face and the error vectors when the colouring or the geometry changed. Pose-set colours come from
 /// (and are added to) `palette`. True when it recoloured.
 bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& view, int frame,
-                      PoseSetPalette& palette);
+                      palette::PoseSetPalette& palette);
 
 /// Recounts the legend over the face vertices visible in `rect` through `camera` when the solution, the colours, the
 /// viewport's size or the camera changed.
 void updateSlotLegend(ViewSlot& slot, const Document& doc, const render::OrbitCamera& camera,
-                      const render::ViewRect& rect, PoseSetPalette& palette, ui::SolverView& out);
+                      const render::ViewRect& rect, palette::PoseSetPalette& palette, ui::SolverView& out);
 
 /// What the renderer draws for the slot: the layers `view` has on, and the map overlay in the map mode.
 render::ViewContent slotContent(ViewSlot& slot, const ui::ViewState& view);

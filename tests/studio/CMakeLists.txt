@@ -1,7 +1,7 @@
 # blendmap-studio suites (issue #3):
-#   blendmap_studio_tests      the app's logic without a window or GL context: state, colour maps, pose-set palette,
-#                              legends, picking, camera, lazy uploads, the incremental solve scheduler, sessions,
-#                              export, the StudioApp actions
+#   blendmap_studio_tests      the app's logic without a window or GL context: state, layout, the colour palettes
+#                              (app/palette, shared with the eval figures), legends, picking, camera, lazy uploads,
+#                              the incremental solve scheduler, sessions, export, the StudioApp actions
 #   blendmap_studio_gui_tests  the real blendmap-studio window under xvfb-run (Mesa llvmpipe), asserting on the
 #                              pixels of its screenshots; skips only when xvfb-run is missing
 find_package(PkgConfig REQUIRED)
@@ -10,6 +10,7 @@ find_program(XVFB_RUN xvfb-run)
 
 add_executable(blendmap_studio_tests
   ${CMAKE_CURRENT_SOURCE_DIR}/logic_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/palette_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scheduler_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/app_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/map_edit_test.cpp

@@ -1,5 +1,5 @@
-// The studio's GL-free building blocks: view state, colour maps and the pose-set palette, camera maths, mesh data,
-// lazy uploads through the renderer interface, picking, embedded shaders, sessions and recent files.
+// The studio's GL-free building blocks: view state, the window layout, camera maths, mesh data, lazy uploads through
+// the renderer interface, picking, embedded shaders, sessions and recent files.
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 #include <fstream>
 #include <set>
 
-#include "app/studio/color_maps.h"
 #include "app/studio/picking.h"
 #include "app/studio/session.h"
 #include "core/util/error.h"
@@ -17,6 +16,7 @@
 #include "render/renderer.h"
 #include "render/shader_sources.h"
 #include "studio_test_support.h"
+#include "ui/layout.h"
 #include "ui/ui_state.h"
 
 namespace fs = std::filesystem;
@@ -40,33 +40,40 @@ TEST(UiState, ColoringNamesRoundTrip) {
   EXPECT_FALSE(ui::parseViewMode("both", m));
 }
 
-TEST(ColorMaps, PaletteIsStableAndDistinct) {
-  studio::PoseSetPalette p;
-  const Eigen::Vector3f a = p.color(17), b = p.color(900), a2 = p.color(17);
-  EXPECT_EQ(a, a2) << "a pose set keeps its colour";
-  EXPECT_NE(a, b);
-  std::set<std::tuple<int, int, int>> seen;
-  for (int k = 0; k < 200; ++k) {
-    const Eigen::Vector3f c = studio::PoseSetPalette::paletteColor(k);
-    const float mx = c.maxCoeff(), mn = c.minCoeff();
-    EXPECT_GT(mx - mn, 0.2f) << "palette colour " << k << " is too grey (markers and skin are grey/white)";
-    seen.insert({int(std::lround(c.x() * 255)), int(std::lround(c.y() * 255)), int(std::lround(c.z() * 255))});
+TEST(Layout, ViewportsFillTheMiddleBetweenThePanels) {
+  const ui::LayoutOptions o;
+  for (const auto& [w, h] : {std::pair{1600, 900}, std::pair{1920, 1080}, std::pair{640, 400}}) {
+    for (int views : {1, 2}) {
+      const ui::StudioLayout l = ui::computeLayout(w, h, 19.0f, views, o);
+      SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(views) + " views");
+      // Side panels keep their size in a large window and shrink to a share of a small one.
+      EXPECT_FLOAT_EQ(l.left, std::min(o.leftWidth, 0.3f * w));
+      EXPECT_FLOAT_EQ(l.right, std::min(o.rightWidth, 0.25f * w));
+      EXPECT_FLOAT_EQ(l.top + l.middleHeight + l.bottom, static_cast<float>(h));
+      ASSERT_EQ(static_cast<int>(l.views.size()), views);
+      // The viewports lie between the columns, below the menu and above the bottom panels, side by side with a
+      // 2-pixel gap, together spanning the area.
+      const render::ViewRect& a = l.area;
+      EXPECT_EQ(a.x, static_cast<int>(l.left));
+      EXPECT_EQ(a.y, 19);
+      EXPECT_LE(a.x + a.width, static_cast<int>(w - l.right) + 1);
+      EXPECT_LE(a.y + a.height, static_cast<int>(h - l.bottom) + 1);
+      int covered = 0;
+      for (size_t i = 0; i < l.views.size(); ++i) {
+        const render::ViewRect& r = l.views[i];
+        EXPECT_EQ(r.y, a.y);
+        EXPECT_EQ(r.height, a.height);
+        EXPECT_GT(r.width, 0);
+        if (i) {
+          EXPECT_EQ(r.x, l.views[i - 1].x + l.views[i - 1].width + 2);
+        }
+        covered += r.width;
+      }
+      EXPECT_EQ(l.views.front().x, a.x);
+      EXPECT_EQ(l.views.back().x + l.views.back().width, a.x + a.width);
+      EXPECT_EQ(covered, a.width - 2 * (views - 1));
+    }
   }
-  EXPECT_EQ(seen.size(), 200u) << "the first 200 pose sets get distinct 8-bit colours";
-}
-
-TEST(ColorMaps, RampsAreClampedAndMonotoneInLightness) {
-  EXPECT_EQ(studio::viridis(-1.0f), studio::viridis(0.0f));
-  EXPECT_EQ(studio::viridis(5.0f), studio::viridis(1.0f));
-  float last = -1;
-  for (int k = 0; k <= 10; ++k) {
-    const Eigen::Vector3f c = studio::viridis(k / 10.0f);
-    const float l = 0.3f * c.x() + 0.59f * c.y() + 0.11f * c.z();
-    EXPECT_GT(l, last);
-    last = l;
-  }
-  EXPECT_GT(studio::errorRamp(1.0f).x(), studio::errorRamp(1.0f).y()) << "large errors are red";
-  EXPECT_GT(studio::errorRamp(0.0f).y(), studio::errorRamp(0.0f).x()) << "small errors are green";
 }
 
 TEST(Camera, ProjectsTargetToCentreAndRaysInvertProjection) {

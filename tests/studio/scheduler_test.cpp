@@ -132,7 +132,7 @@ TEST_F(DemoDocument, PoseSetColouringAndLegendAgree) {
   s.setParams(core::SolveParams{}, 0);
   studio::SolvedFrame f;
   ASSERT_TRUE(s.frame(false, 300, f));
-  studio::PoseSetPalette palette;
+  palette::PoseSetPalette palette;
   studio::ColoringInputs in;
   in.doc = doc_;
   in.solution = &f.solution;
@@ -143,9 +143,9 @@ TEST_F(DemoDocument, PoseSetColouringAndLegendAgree) {
   const auto legend = studio::poseSetLegend(*doc_, f.solution, palette);
   std::set<std::tuple<float, float, float>> colours;
   for (int v : doc_->faceVertices) {
-    const Eigen::Vector3f want = palette.color(f.solution.weights.labels[doc_->owner[v]]);
-    ASSERT_EQ(Eigen::Vector3f(c.colors.row(v).transpose()), want) << "vertex " << v;
-    colours.insert({want.x(), want.y(), want.z()});
+    const palette::Color want = palette.color(f.solution.weights.labels[doc_->owner[v]]);
+    ASSERT_EQ(Eigen::RowVector3f(c.colors.row(v)), studio::colorRow(want)) << "vertex " << v;
+    colours.insert({want[0], want[1], want[2]});
   }
   EXPECT_EQ(colours.size(), legend.size()) << "the legend lists exactly the sets on the face";
   double total = 0;
@@ -173,7 +173,7 @@ TEST_F(DemoDocument, BpUsesFewerPoseSetsOverTheFaceThanTheBaseline) {
   o.background = false;
   studio::SolveScheduler s(*doc_, o);
   s.setParams(core::SolveParams{}, 0);
-  studio::PoseSetPalette palette;
+  palette::PoseSetPalette palette;
   int bpTotal = 0, baseTotal = 0;
   for (int frame = 60; frame < doc_->numFrames(); frame += 60) {
     studio::SolvedFrame bp, base;
