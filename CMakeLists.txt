@@ -18,6 +18,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # Debian: nlohmann-json3-dev
 
 # Sources include each other from the project root: #include "core/formats/rig.h".
 set(BLENDMAP_ROOT ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "core/retarget/solve_limits.h"
 #include "core/util/error.h"
 #include "core/util/json.h"
 #include "core/util/text_file.h"
@@ -107,8 +108,8 @@ double Args::number(const std::string& name, double fallback, double min, double
   if (!core::parseDouble(it->second, v))
     throw Error("blendmap " + command_ + ": --" + name + " must be a number (got '" + it->second + "')");
   if (v < min || v > max)
-    throw Error("blendmap " + command_ + ": --" + name + " = " + it->second + " is out of range [" +
-                core::Json(min).dump(-1) + ", " + core::Json(max).dump(-1) + "]");
+    throw Error("blendmap " + command_ + ": --" + name + " = " + it->second + " is out of range " +
+                core::ValueRange{min, max}.text());
   return v;
 }
 

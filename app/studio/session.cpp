@@ -1,9 +1,12 @@
 #include "app/studio/session.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "core/retarget/solve_limits.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -32,12 +35,94 @@ void putPath(core::Json& doc, const std::string& key, const std::string& path, c
   }
 }
 
-std::string getPath(const core::Json& doc, const std::string& key, const std::string& sessionPath) {
-  const std::string abs = doc.stringOr(key, "");
+std::string numberText(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+std::string quoted(const std::string& path) {
+  return "\"" + path + "\"";
+}
+std::string indexed(const std::string& path, size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+double checked(double v, const std::string& quotedName, core::ValueRange range) {
+  if (!range.contains(v))
+    throw core::Error(quotedName + " = " + numberText(v) + " is outside the accepted range " + range.text());
+  return v;
+}
+
+// What a session may hold beyond the solve settings (those use the command line's, core/retarget/solve_limits.h).
+constexpr core::ValueRange kVersion{1, 1e9};
+constexpr core::ValueRange kVertex{0, 1e9};         // a rig vertex index (the rig checks its own size on open)
+constexpr core::ValueRange kCoordinate{-1e9, 1e9};  // camera target, rig units
+constexpr core::ValueRange kAngle{-1e6, 1e6};       // camera yaw and pitch, radians
+constexpr core::ValueRange kLength{1e-6, 1e9};      // camera distance and scene radius, rig units
+constexpr core::ValueRange kErrorScale{0, 1e9};     // rig units; 0 = automatic
+constexpr core::ValueRange kSelection{-1, 1e9};     // a feature or pose index, -1 = none
+constexpr core::ValueRange kFrameIndex{0, 1e9};     // 0-based index into the take's frames
+constexpr core::ValueRange kSpeed{0.05, 100};       // multiple of the take's frame rate
+
+// One section of a session ("params", "view.layers", "document.map_edits[2]"). A session is user input like a
+// command line: a section of the wrong type is an error, not a silent default, every error names the key, and
+// numbers must lie in their accepted range. Absent keys (and nulls) give the fallback.
+class Section {
+ public:
+  /// `j` null: the section is absent. Otherwise it must be an object.
+  Section(const core::Json* j, std::string path) : j_(j), path_(std::move(path)) {
+    if (j_) j_->asObject(quoted(path_.empty() ? "session" : path_));
+  }
+  explicit operator bool() const { return j_ != nullptr; }
+  std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string name(const std::string& key) const { return quoted(path(key)); }
+
+  Section section(const std::string& key) const { return Section(find(key), path(key)); }
+  double number(const std::string& key, double fallback, core::ValueRange range) const {
+    const core::Json* v = find(key);
+    return v ? checked(v->asNumber(name(key)), name(key), range) : fallback;
+  }
+  /// A whole number in `range` (which lies within int); `required`: absent is an error.
+  int integer(const std::string& key, int fallback, core::ValueRange range, bool required = false) const {
+    const core::Json* v = find(key);
+    if (!v) {
+      if (required) throw core::Error(name(key) + " is missing");
+      return fallback;
+    }
+    const double x = checked(v->asNumber(name(key)), name(key), range);
+    if (x != std::floor(x)) throw core::Error(name(key) + " = " + numberText(x) + " should be a whole number");
+    return static_cast<int>(x);
+  }
+  std::string string(const std::string& key, const std::string& fallback) const {
+    const core::Json* v = find(key);
+    return v ? v->asString(name(key)) : fallback;
+  }
+  bool flag(const std::string& key, bool fallback) const {
+    const core::Json* v = find(key);
+    return v ? v->asBool(name(key)) : fallback;
+  }
+  /// The array at key (checked to be one), or null when absent.
+  const core::Json* array(const std::string& key) const {
+    const core::Json* v = find(key);
+    if (v) v->asArray(name(key));
+    return v;
+  }
+
+ private:
+  const core::Json* find(const std::string& key) const {
+    const core::Json* v = j_ ? j_->find(key) : nullptr;
+    return v && !v->isNull() ? v : nullptr;
+  }
+  const core::Json* j_;
+  std::string path_;
+};
+
+std::string getPath(const Section& doc, const std::string& key, const std::string& sessionPath) {
+  const std::string abs = doc.string(key, "");
   if (abs.empty()) return abs;
   std::error_code ec;
   if (fs::exists(abs, ec)) return abs;
-  const std::string rel = doc.stringOr(key + "_relative", "");
+  const std::string rel = doc.string(key + "_relative", "");
   if (!rel.empty() && !sessionPath.empty()) {
     const fs::path candidate = (fs::absolute(sessionPath, ec).parent_path() / rel).lexically_normal();
     if (fs::exists(candidate, ec)) return candidate.string();
@@ -124,70 +209,89 @@ core::Json sessionToJson(const Session& s, const std::string& sessionPath) {
 }
 
 Session sessionFromJson(const core::Json& j, const std::string& sessionPath) {
+  namespace lim = core::limits;
   const std::string where = sessionPath.empty() ? "session" : sessionPath;
   if (!j.isObject()) throw core::Error(where + ": not a blendmap-studio session (expected a JSON object)");
-  if (j.stringOr("format", "") != kFormat)
+  const core::Json* format = j.find("format");
+  if (!format || !format->isString() || format->asString() != kFormat)
     throw core::Error(where + ": not a blendmap-studio session (its \"format\" is not \"" + kFormat + "\")");
-  if (j.numberOr("version", 1) > 1)
-    throw core::Error(where + ": saved by a newer blendmap-studio (version " +
-                      std::to_string(int(j.numberOr("version", 1))) + "); update the studio");
   Session s;
   try {
-    if (const core::Json* d = j.find("document")) {
-      s.source.demo = d->boolOr("demo", true);
+    const Section top(&j, "");
+    if (const double version = top.number("version", 1, kVersion); version > 1)
+      throw core::Error("saved by a newer blendmap-studio (version " + numberText(version) + "); update the studio");
+    if (const Section d = top.section("document"); d) {
+      s.source.demo = d.flag("demo", true);
       if (!s.source.demo) {
-        s.source.rig = getPath(*d, "rig", sessionPath);
-        s.source.take = getPath(*d, "take", sessionPath);
-        s.source.map = getPath(*d, "map", sessionPath);
-        s.source.truth = getPath(*d, "truth", sessionPath);
-        s.source.fps = d->numberOr("fps", 60.0);
-        s.source.takeDisplacement = d->stringOr("displacement", "rig") == "take";
-        if (const core::Json* st = d->find("stable"); st && st->isArray())
-          for (const core::Json& m : st->asArray()) s.source.stableMarkers.push_back(m.asString());
-        s.source.neutralFrame = static_cast<int>(d->numberOr("neutral_frame", -1));
+        s.source.rig = getPath(d, "rig", sessionPath);
+        s.source.take = getPath(d, "take", sessionPath);
+        s.source.map = getPath(d, "map", sessionPath);
+        s.source.truth = getPath(d, "truth", sessionPath);
+        s.source.fps = d.number("fps", 60.0, lim::kFps);
+        const std::string displacement = d.string("displacement", "rig");
+        if (displacement != "rig" && displacement != "take")
+          throw core::Error(d.name("displacement") + " must be \"rig\" or \"take\" (got \"" + displacement + "\")");
+        s.source.takeDisplacement = displacement == "take";
+        if (const core::Json* st = d.array("stable"))
+          for (size_t i = 0; i < st->size(); ++i)
+            s.source.stableMarkers.push_back(st->asArray()[i].asString(quoted(indexed(d.path("stable"), i))));
+        s.source.neutralFrame = d.integer("neutral_frame", -1, lim::kFrameNumber);
       }
-      if (const core::Json* edits = d->find("map_edits"); edits && edits->isArray())
-        for (const core::Json& e : edits->asArray())
-          s.source.mapEdits.emplace_back(e.stringOr("marker", ""), static_cast<int>(e.numberOr("vertex", -1)));
+      if (const core::Json* edits = d.array("map_edits"))
+        for (size_t i = 0; i < edits->size(); ++i) {
+          const Section e(&edits->asArray()[i], indexed(d.path("map_edits"), i));
+          const std::string marker = e.string("marker", "");
+          if (marker.empty()) throw core::Error(e.name("marker") + " is missing (a map edit names its marker)");
+          s.source.mapEdits.emplace_back(marker, e.integer("vertex", -1, kVertex, true));
+        }
     }
-    if (const core::Json* p = j.find("params")) {
-      s.params.solver = core::parseSolverKind(p->stringOr("solver", "bp"));
-      s.params.ks = p->numberOr("ks", s.params.ks);
-      s.params.kt = p->numberOr("kt", s.params.kt);
-      s.params.bp.maxSweeps = static_cast<int>(p->numberOr("max_sweeps", s.params.bp.maxSweeps));
-      s.params.bp.damping = p->numberOr("damping", s.params.bp.damping);
+    if (const Section p = top.section("params"); p) {
+      s.params.solver = core::parseSolverKind(p.string("solver", "bp"));
+      s.params.ks = p.number("ks", s.params.ks, lim::kKs);
+      s.params.kt = p.number("kt", s.params.kt, lim::kKt);
+      s.params.bp.maxSweeps = p.integer("max_sweeps", s.params.bp.maxSweeps, lim::kMaxSweeps);
+      s.params.bp.damping = p.number("damping", s.params.bp.damping, lim::kDamping);
     }
-    if (const core::Json* c = j.find("camera")) {
+    if (const Section c = top.section("camera"); c) {
       s.hasCamera = true;
-      if (const core::Json* t = c->find("target"); t && t->isArray() && t->size() == 3)
-        for (int k = 0; k < 3; ++k) s.camera.target[k] = static_cast<float>(t->asArray()[k].asNumber("camera target"));
-      s.camera.yaw = static_cast<float>(c->numberOr("yaw", 0));
-      s.camera.pitch = static_cast<float>(c->numberOr("pitch", 0));
-      s.camera.distance = static_cast<float>(c->numberOr("distance", s.camera.distance));
-      s.camera.sceneRadius = static_cast<float>(c->numberOr("scene_radius", s.camera.sceneRadius));
-    }
-    if (const core::Json* v = j.find("view")) {
-      if (!ui::parseViewMode(v->stringOr("mode", "bp"), s.view.mode))
-        throw core::Error("unknown view mode '" + v->stringOr("mode", "") + "'");
-      std::string err;
-      if (!ui::parseColoring(v->stringOr("coloring", "poseset"), s.view.coloring, &err)) throw core::Error(err);
-      if (const core::Json* l = v->find("layers")) {
-        s.view.layers.mesh = l->boolOr("mesh", true);
-        s.view.layers.wireframe = l->boolOr("wireframe", false);
-        s.view.layers.lit = l->boolOr("lit", true);
-        s.view.layers.targets = l->boolOr("targets", true);
-        s.view.layers.reconstructed = l->boolOr("reconstructed", true);
-        s.view.layers.errors = l->boolOr("errors", true);
+      if (const core::Json* t = c.array("target")) {
+        if (t->size() != 3)
+          throw core::Error(c.name("target") + " should hold 3 numbers (x, y, z), not " + std::to_string(t->size()));
+        for (size_t k = 0; k < 3; ++k) {
+          const std::string name = quoted(indexed(c.path("target"), k));
+          s.camera.target[static_cast<int>(k)] =
+              static_cast<float>(checked(t->asArray()[k].asNumber(name), name, kCoordinate));
+        }
       }
-      s.view.errorScale = v->numberOr("error_scale", s.view.errorScale);
-      s.view.selectedFeature = static_cast<int>(v->numberOr("selected_feature", -1));
-      s.view.selectedPose = static_cast<int>(v->numberOr("selected_pose", -1));
-      s.view.showMetrics = v->boolOr("show_metrics", true);
+      s.camera.yaw = static_cast<float>(c.number("yaw", 0, kAngle));
+      s.camera.pitch = static_cast<float>(c.number("pitch", 0, kAngle));
+      s.camera.distance = static_cast<float>(c.number("distance", s.camera.distance, kLength));
+      s.camera.sceneRadius = static_cast<float>(c.number("scene_radius", s.camera.sceneRadius, kLength));
     }
-    if (const core::Json* pb = j.find("playback")) {
-      s.playback.frame = static_cast<int>(pb->numberOr("frame", 0));
-      s.playback.loop = pb->boolOr("loop", true);
-      s.playback.speed = pb->numberOr("speed", 1.0);
+    if (const Section v = top.section("view"); v) {
+      if (!ui::parseViewMode(v.string("mode", "bp"), s.view.mode))
+        throw core::Error(v.name("mode") + ": unknown view mode \"" + v.string("mode", "") +
+                          "\" (bp, independent or compare)");
+      std::string err;
+      if (!ui::parseColoring(v.string("coloring", "poseset"), s.view.coloring, &err))
+        throw core::Error(v.name("coloring") + ": " + err);
+      if (const Section l = v.section("layers"); l) {
+        s.view.layers.mesh = l.flag("mesh", true);
+        s.view.layers.wireframe = l.flag("wireframe", false);
+        s.view.layers.lit = l.flag("lit", true);
+        s.view.layers.targets = l.flag("targets", true);
+        s.view.layers.reconstructed = l.flag("reconstructed", true);
+        s.view.layers.errors = l.flag("errors", true);
+      }
+      s.view.errorScale = v.number("error_scale", s.view.errorScale, kErrorScale);
+      s.view.selectedFeature = v.integer("selected_feature", -1, kSelection);
+      s.view.selectedPose = v.integer("selected_pose", -1, kSelection);
+      s.view.showMetrics = v.flag("show_metrics", true);
+    }
+    if (const Section pb = top.section("playback"); pb) {
+      s.playback.frame = pb.integer("frame", 0, kFrameIndex);
+      s.playback.loop = pb.flag("loop", true);
+      s.playback.speed = pb.number("speed", 1.0, kSpeed);
     }
   } catch (const core::Error& e) {
     throw core::Error(where + ": " + e.what());

@@ -35,7 +35,9 @@ struct Session {
 
 /// JSON of a session; relative paths are computed against `sessionPath`'s folder (may be empty: none stored).
 core::Json sessionToJson(const Session& s, const std::string& sessionPath);
-/// Reads a session. Throws core::Error naming `sessionPath` for a malformed file; unknown keys are ignored.
+/// Reads a session. Throws core::Error naming `sessionPath` and the key ("params.damping") for a malformed file: a
+/// section or value of the wrong type, or a number outside its accepted range (the command line's for the solve
+/// settings, core/retarget/solve_limits.h). Absent keys take their defaults; unknown keys are ignored.
 Session sessionFromJson(const core::Json& j, const std::string& sessionPath);
 /// Writes atomically.
 void saveSessionFile(const Session& s, const std::string& path);

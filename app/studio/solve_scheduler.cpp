@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/retarget/solve_limits.h"
 #include "core/solve/visitor.h"
 #include "core/util/error.h"
 
@@ -116,10 +117,12 @@ void SolveScheduler::publishLocked(bool baseline, int f, const core::FrameSoluti
 }
 
 double SolveScheduler::setParams(const core::SolveParams& params, int visibleFrame) {
-  if (!(params.ks >= 0.0 && params.ks <= 1e6) || !(params.kt >= 0.0 && params.kt <= 1e6))
-    throw core::Error("k_s and k_t must be between 0 and 1e6");
-  if (params.bp.maxSweeps < 1 || params.bp.maxSweeps > 10000) throw core::Error("the iteration cap must be 1..10000");
-  if (!(params.bp.damping >= 0.0 && params.bp.damping < 1.0)) throw core::Error("damping must be in [0, 1)");
+  namespace lim = core::limits;
+  if (!lim::kKs.contains(params.ks)) throw core::Error("k_s must be in " + lim::kKs.text());
+  if (!lim::kKt.contains(params.kt)) throw core::Error("k_t must be in " + lim::kKt.text());
+  if (!lim::kMaxSweeps.contains(params.bp.maxSweeps))
+    throw core::Error("the iteration cap must be in " + lim::kMaxSweeps.text());
+  if (!lim::kDamping.contains(params.bp.damping)) throw core::Error("damping must be in " + lim::kDamping.text());
   const int nf = doc_.numFrames();
   visibleFrame = std::clamp(visibleFrame, 0, nf - 1);
   uint64_t generation;

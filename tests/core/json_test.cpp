@@ -1,9 +1,16 @@
-// Json: round trips, escapes, and parse errors that name the source and the line.
+// Json: round trips (every double bit-identical), escapes and surrogate pairs, and parse errors that name the
+// source, the line and the column.
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cfloat>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/util/error.h"
 #include "core/util/json.h"
@@ -17,6 +24,71 @@ std::string parseError(const std::string& text, const std::string& source = "ses
   return test::errorOf([&] { Json::parse(text, source); });
 }
 
+// A finite double from 64 random bits: every exponent (subnormals included) and every mantissa are equally likely.
+double randomDouble(test::Rng& rng) {
+  while (true) {
+    const uint64_t bits = (uint64_t(rng.raw()) << 32) | rng.raw();
+    const double v = std::bit_cast<double>(bits);
+    if (std::isfinite(v)) return v;
+  }
+}
+
+// The doubles a %.9g writer, or one that drops trailing digits, subnormals or the sign of zero, would change.
+std::vector<double> awkwardDoubles() {
+  return {0.1,
+          1.0 / 3.0,
+          2.0 / 3.0,
+          0.123456789012345678,
+          -0.0,
+          0.0,
+          1.0,
+          60.0,
+          1e15 + 0.5,
+          9007199254740993.0,  // 2^53 + 1 (rounds to 2^53: still a double to keep)
+          std::nextafter(1.0, 2.0),
+          std::nextafter(0.1, 1.0),
+          std::numeric_limits<double>::denorm_min(),
+          -std::numeric_limits<double>::denorm_min(),
+          DBL_MIN,
+          std::nextafter(DBL_MIN, 0.0),  // the largest subnormal
+          DBL_MAX,
+          -DBL_MAX,
+          1e-300,
+          1e300,
+          6.02214076e23,
+          -2.5e-7,
+          123456789.0,
+          std::ldexp(1.0, -1074),
+          std::ldexp(1.0, 1023)};
+}
+
+// The byte sequence of one code point, written out from the UTF-8 table (RFC 3629), independent of the library.
+std::string utf8(uint32_t cp) {
+  std::string out;
+  if (cp < 0x80) {
+    out += char(cp);
+  } else if (cp < 0x800) {
+    out += char(0xC0 | (cp >> 6));
+    out += char(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += char(0xE0 | (cp >> 12));
+    out += char(0x80 | ((cp >> 6) & 0x3F));
+    out += char(0x80 | (cp & 0x3F));
+  } else {
+    out += char(0xF0 | (cp >> 18));
+    out += char(0x80 | ((cp >> 12) & 0x3F));
+    out += char(0x80 | ((cp >> 6) & 0x3F));
+    out += char(0x80 | (cp & 0x3F));
+  }
+  return out;
+}
+
+std::string hex4(unsigned v, bool upper) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, upper ? "%04X" : "%04x", v);
+  return buf;
+}
+
 bool sameJson(const Json& a, const Json& b) {
   if (a.type() != b.type()) return false;
   switch (a.type()) {
@@ -25,7 +97,7 @@ bool sameJson(const Json& a, const Json& b) {
     case Json::Type::Bool:
       return a.asBool() == b.asBool();
     case Json::Type::Number:
-      return a.asNumber() == b.asNumber();
+      return std::bit_cast<uint64_t>(a.asNumber()) == std::bit_cast<uint64_t>(b.asNumber());
     case Json::Type::String:
       return a.asString() == b.asString();
     case Json::Type::Array:
@@ -102,11 +174,11 @@ TEST(Json, RandomDocumentsRoundTrip) {
       case 1:
         return Json(rng.uniform() < 0.5);
       case 2: {
-        // Integers, and doubles that survive %.9g (the writer's precision): 9 significant digits.
-        if (rng.uniform() < 0.5) return Json(static_cast<double>(rng.integer(-1000000, 1000000)));
-        char buf[40];
-        std::snprintf(buf, sizeof buf, "%.9g", rng.normal() * std::pow(10.0, rng.integer(-20, 20)));
-        return Json(std::strtod(buf, nullptr));
+        // Integers, doubles of everyday size with all their digits, and doubles from random bits.
+        const double u = rng.uniform();
+        if (u < 0.3) return Json(rng.integer(-1000000, 1000000));
+        if (u < 0.6) return Json(rng.normal() * std::pow(10.0, rng.integer(-20, 20)));
+        return Json(randomDouble(rng));
       }
       case 3: {
         std::string s;
@@ -139,15 +211,123 @@ TEST(Json, RandomDocumentsRoundTrip) {
   }
 }
 
-TEST(Json, NumbersAreWrittenExactlyEnough) {
-  for (double v : {0.0, 1.0, -3.0, 1e14, 0.1, 1.0 / 3.0, -2.5e-7, 123456789.0, 6.02214076e23}) {
-    const Json back = Json::parse(Json(v).dump(-1));
-    EXPECT_NEAR(back.asNumber(), v, std::fabs(v) * 1e-8) << v;
+TEST(Json, DoublesRoundTripBitIdentical) {
+  test::Rng rng(11);
+  std::vector<double> values = awkwardDoubles();
+  for (int i = 0; i < 20000; ++i) values.push_back(randomDouble(rng));
+  for (int i = 0; i < 2000; ++i) values.push_back(std::ldexp(rng.uniform(), -1074 + rng.integer(0, 52)));  // subnormal
+  for (int i = 0; i < 2000; ++i) values.push_back(rng.integer(1, 1000) / double(rng.integer(1, 1000)));    // p/q
+  Json all = Json::array();
+  for (const double v : values) {
+    const std::string text = Json(v).dump(-1);
+    const double back = Json::parse(text).asNumber();
+    ASSERT_EQ(std::bit_cast<uint64_t>(back), std::bit_cast<uint64_t>(v)) << text;
+    all.push(v);
   }
+  // Inside a document and through a second round trip: nothing drifts.
+  for (int indent : {-1, 2}) {
+    const Json once = Json::parse(all.dump(indent));
+    const Json twice = Json::parse(once.dump(indent));
+    ASSERT_EQ(twice.size(), values.size());
+    for (size_t i = 0; i < values.size(); ++i)
+      ASSERT_EQ(std::bit_cast<uint64_t>(twice.asArray()[i].asNumber()), std::bit_cast<uint64_t>(values[i]));
+    EXPECT_EQ(once.dump(indent), all.dump(indent));
+  }
+}
+
+TEST(Json, NumbersAreWrittenPlainly) {
   EXPECT_EQ(Json(42).dump(-1), "42");
+  EXPECT_EQ(Json(0.1).dump(-1), "0.1");  // shortest text that reads back exactly, not 0.100000001
+  EXPECT_EQ(Json(size_t(7)).dump(-1), "7");
   // JSON has no NaN or infinity: they are written as null.
   EXPECT_EQ(Json(std::nan("")).dump(-1), "null");
   EXPECT_EQ(Json(INFINITY).dump(-1), "null");
+  EXPECT_EQ(Json(-INFINITY).dump(-1), "null");
+}
+
+TEST(Json, SurrogatePairsDecodeToUtf8) {
+  // U+1F600 (an emoji), the first and the last supplementary code points.
+  EXPECT_EQ(Json::parse(R"("\ud83d\ude00")").asString(), "\xF0\x9F\x98\x80");
+  EXPECT_EQ(Json::parse(R"("\uD800\uDC00")").asString(), "\xF0\x90\x80\x80");
+  EXPECT_EQ(Json::parse(R"("\udbff\udfff")").asString(), "\xF4\x8F\xBF\xBF");
+  test::Rng rng(3);
+  for (int i = 0; i < 2000; ++i) {
+    const uint32_t cp = 0x10000 + static_cast<uint32_t>(rng.integer(0, 0xFFFFF));
+    const unsigned hi = 0xD800 + ((cp - 0x10000) >> 10), lo = 0xDC00 + ((cp - 0x10000) & 0x3FF);
+    const bool upper = rng.uniform() < 0.5;
+    const std::string text = "[\"a\\u" + hex4(hi, upper) + "\\u" + hex4(lo, upper) + "b\"]";
+    const Json j = Json::parse(text);
+    ASSERT_EQ(j.asArray()[0].asString(), "a" + utf8(cp) + "b") << text;
+    // What the writer makes of it reads back the same (UTF-8 is written as it is).
+    ASSERT_EQ(Json::parse(j.dump(-1)).asArray()[0].asString(), "a" + utf8(cp) + "b");
+  }
+  // Every BMP code point outside the surrogate block as a \u escape.
+  for (uint32_t cp = 1; cp < 0x10000; cp += 7) {
+    if (cp >= 0xD800 && cp <= 0xDFFF) continue;
+    ASSERT_EQ(Json::parse("\"\\u" + hex4(cp, cp % 2) + "\"").asString(), utf8(cp)) << cp;
+  }
+  // Half a pair, a pair the wrong way round, or a low surrogate alone is not text: an error naming the line.
+  for (const char* bad : {"\n[\"\\ud83d\"]", "\n[\"\\ude00\\ud83d\"]", "\n[\"\\ude00\"]", "\n[\"\\ud83dx\"]"}) {
+    const std::string msg = parseError(bad, "names.json");
+    EXPECT_NE(msg.find("names.json:2:"), std::string::npos) << bad << ": " << msg;
+    EXPECT_NE(msg.find("surrogate"), std::string::npos) << msg;
+  }
+}
+
+TEST(Json, BytesThatAreNotUtf8AreWrittenAsReplacementCharacters) {
+  // A marker name from a Latin-1 C3D: the report still gets written, as valid JSON.
+  const Json j = Json(std::string("caf\xe9"));
+  const std::string text = j.dump(-1);
+  EXPECT_EQ(Json::parse(text).asString(), "caf\xEF\xBF\xBD");
+}
+
+TEST(Json, SyntaxErrorsNameTheFileLineAndColumn) {
+  EXPECT_EQ(parseError("[1, 2,\n\n 3 4]", "take.json").rfind("take.json:3:4: invalid JSON: ", 0), 0u)
+      << parseError("[1, 2,\n\n 3 4]", "take.json");
+  EXPECT_EQ(parseError("{\"a\": 1,\n  \"b\" 2}", "rig.json").rfind("rig.json:2:7: invalid JSON: ", 0), 0u)
+      << parseError("{\"a\": 1,\n  \"b\" 2}", "rig.json");
+  EXPECT_NE(parseError("{\"a\": [1,\n").find("truncated"), std::string::npos);
+  // A stray character put anywhere between the tokens of a pretty-printed document is reported where it was put;
+  // the expected line and column come from splitting the text into lines.
+  test::Rng rng(17);
+  Json doc = Json::object();
+  for (int k = 0; k < 12; ++k) {
+    Json row = Json::array();
+    for (int i = 0; i < 3; ++i) row.push(i % 2 ? Json(randomDouble(rng)) : Json("s" + std::to_string(i)));
+    doc.set("key" + std::to_string(k), row);
+  }
+  const std::string text = doc.dump(2);
+  std::vector<size_t> between;  // indices outside strings where a new token may start
+  bool inString = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        inString = false;
+      continue;
+    }
+    if (c == '"') inString = true;
+    if (c == ' ' || c == '\n' || c == ',' || c == ']' || c == '}' || c == '"') between.push_back(i);
+  }
+  ASSERT_GT(between.size(), 50u);
+  for (int rep = 0; rep < 200; ++rep) {
+    const size_t at = between[static_cast<size_t>(rng.integer(0, static_cast<int>(between.size()) - 1))];
+    std::string bad = text;
+    bad.insert(at, "#");
+    std::istringstream lines(bad);
+    std::string line;
+    size_t lineNo = 0, start = 0;
+    while (std::getline(lines, line)) {
+      ++lineNo;
+      if (at < start + line.size() + 1) break;
+      start += line.size() + 1;
+    }
+    const std::string want = "doc.json:" + std::to_string(lineNo) + ":" + std::to_string(at - start + 1) + ": ";
+    const std::string msg = parseError(bad, "doc.json");
+    ASSERT_EQ(msg.rfind(want, 0), 0u) << "'#' inserted at " << at << ": " << msg;
+  }
 }
 
 TEST(Json, ParseErrorsNameTheLine) {

@@ -14,6 +14,7 @@ add_executable(blendmap_studio_tests
   ${CMAKE_CURRENT_SOURCE_DIR}/scheduler_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/app_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/map_edit_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/session_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/visibility_test.cpp)
 target_link_libraries(blendmap_studio_tests PRIVATE blendmap::studio_logic blendmap_test_support GTest::gtest
                       GTest::gtest_main)
