@@ -5,7 +5,8 @@
 //
 // Shapes: positions, normals and colours are #V by 3 row-major floats (rig units; unit normals; linear RGB in
 // [0, 1]); `triangles` holds 3 vertex indices per triangle, `edges` 2 per wireframe segment (the polygons' own
-// edges, so quads show as quads).
+// edges, so quads show as quads). Triangles, edges and normals come from the mesh module (core/mesh:
+// triangulation.h, PolygonMesh::edges, mesh_geometry.h), as for every other user of the rig's mesh.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -38,7 +39,7 @@ struct MeshData {
   uint64_t id = nextLayerId();
 
   int numVertices() const { return static_cast<int>(positions.rows()); }
-  /// Replaces the positions and recomputes the normals (sets both bits).
+  /// Replaces the positions and recomputes the area-weighted normals from `triangles` (sets both bits).
   void setPositions(const Points3f& p);
   /// Replaces the colours (sets the colour bit).
   void setColors(const Points3f& c);
@@ -62,12 +63,5 @@ struct LineLayer {
   uint32_t dirty = kDirtyAll;
   uint64_t id = nextLayerId();
 };
-
-/// Fan-triangulates polygons given in the rig's compressed layout (offsets #F+1, indices concatenated).
-std::vector<uint32_t> triangulatePolygons(const std::vector<int>& faceOffsets, const std::vector<int>& faceIndices);
-/// The polygons' unique edges (2 indices each, smaller first), for the wireframe.
-std::vector<uint32_t> polygonEdges(const std::vector<int>& faceOffsets, const std::vector<int>& faceIndices);
-/// Area-weighted vertex normals of a triangle mesh (#V by 3, unit length; zero for unused vertices).
-Points3f vertexNormals(const Points3f& positions, const std::vector<uint32_t>& triangles);
 
 }  // namespace blendmap::render

@@ -1,7 +1,7 @@
 #pragma once
 // A software rendering of a rig mesh for the evaluation pictures: orthographic view from the front (+z towards the
-// viewer, +y up), triangles (polygons fanned) z-buffered, Lambert shading with a fixed light over per-vertex colours
-// (interpolated), and optional marker dots drawn on top.
+// viewer, +y up), triangles (core/mesh/triangulation.h) z-buffered, Lambert shading with a fixed light over per-vertex
+// colours (interpolated), and optional marker dots drawn on top.
 
 #include <Eigen/Core>
 #include <string>

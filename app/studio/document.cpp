@@ -9,9 +9,11 @@
 #include "core/formats/pc2.h"
 #include "core/formats/rig_io.h"
 #include "core/formats/take_io.h"
+#include "core/mesh/mesh_geometry.h"
+#include "core/mesh/polygon_mesh.h"
+#include "core/mesh/triangulation.h"
 #include "core/pipeline/evaluation.h"
 #include "core/util/error.h"
-#include "render/mesh_data.h"
 
 namespace blendmap::studio {
 
@@ -89,15 +91,15 @@ void prepareGeometry(Document& d) {
   d.faceVertices = d.rig.movingVertices();
   d.isFace.assign(nv, 0);
   for (int v : d.faceVertices) d.isFace[v] = 1;
-  d.triangles = render::triangulatePolygons(d.rig.faceOffsets, d.rig.faceIndices);
-  d.edges = render::polygonEdges(d.rig.faceOffsets, d.rig.faceIndices);
-  d.vertexArea.assign(nv, 0.0f);
-  for (size_t t = 0; t + 2 < d.triangles.size(); t += 3) {
-    const Eigen::Vector3d a = d.rig.neutral.row(d.triangles[t]), b = d.rig.neutral.row(d.triangles[t + 1]),
-                          c = d.rig.neutral.row(d.triangles[t + 2]);
-    const float third = static_cast<float>((b - a).cross(c - a).norm() / 6.0);
-    for (int k = 0; k < 3; ++k) d.vertexArea[d.triangles[t + k]] += third;
+  d.triangles = core::triangulatePolygons(d.rig.neutral, d.rig.faceOffsets, d.rig.faceIndices).indices;
+  d.edges.clear();
+  for (const auto& [u, v] : core::PolygonMesh(d.rig.neutral, d.rig.faceOffsets, d.rig.faceIndices).edges()) {
+    d.edges.push_back(static_cast<uint32_t>(u));
+    d.edges.push_back(static_cast<uint32_t>(v));
   }
+  d.vertexArea.resize(nv);
+  const Eigen::VectorXd area = core::vertexAreas(d.rig.neutral, d.triangles);
+  for (int v = 0; v < nv; ++v) d.vertexArea[v] = static_cast<float>(area[v]);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   auto grow = [&](int v) {
     lo = lo.cwiseMin(d.rig.neutral.row(v).transpose());

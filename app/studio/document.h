@@ -61,7 +61,7 @@ struct Document {
   std::vector<int> owner;           ///< per vertex: the feature that owns it (Blender::dominantFeature)
   std::vector<int> faceVertices;    ///< the moving vertices: "the face" for legends and coverage
   std::vector<char> isFace;         ///< per vertex: 1 when in faceVertices
-  std::vector<uint32_t> triangles;  ///< the rig's polygons fan-triangulated
+  std::vector<uint32_t> triangles;  ///< the rig's polygons triangulated (core/mesh/triangulation.h)
   std::vector<uint32_t> edges;      ///< the rig's polygon edges (wireframe)
   std::vector<float> vertexArea;    ///< per vertex: a third of its triangles' area on the neutral (legend coverage)
   Eigen::Vector3f center = Eigen::Vector3f::Zero();  ///< centre of the face's bounding box, rig units

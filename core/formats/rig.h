@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mesh/mesh_defects.h"
 #include "core/mesh/mesh_topology.h"
 
 namespace blendmap::core {
@@ -21,6 +22,9 @@ struct Rig {
   std::vector<Eigen::MatrixXd> deltas;  ///< n-1 matrices, each #V by 3: P_p - P0, rig units
   std::vector<int> faceOffsets{0};      ///< #F+1 offsets into faceIndices
   std::vector<int> faceIndices;         ///< 0-based vertex indices of all polygons, concatenated
+  /// Faces the halfedge mesh could not take as they are (core/mesh/polygon_mesh.h), counted by loadRig so the
+  /// CLI can say so; they still give their vertices their neighbours.
+  MeshDefects meshDefects;
 
   int numVertices() const { return static_cast<int>(neutral.rows()); }
   /// Number of non-neutral poses (n-1 in method.md's notation).

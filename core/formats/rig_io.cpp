@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/formats/obj_mesh.h"
+#include "core/mesh/polygon_mesh.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/json.h"
@@ -143,6 +144,7 @@ Rig loadRig(const std::string& path, const RigLoadOptions& options) {
     rig.deltas.push_back(m.vertices - rig.neutral);
   }
   rig.validate(path);
+  rig.meshDefects = PolygonMesh(rig.neutral, rig.faceOffsets, rig.faceIndices).defects();
   return rig;
 }
 

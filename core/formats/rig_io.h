@@ -22,7 +22,8 @@ struct RigLoadOptions {
   int threads = 0;
 };
 
-/// Loads a rig folder or manifest. Throws Error with a message naming the file at fault.
+/// Loads a rig folder or manifest. Throws Error with a message naming the file at fault. Non-manifold and
+/// degenerate faces are not an error: they are counted in Rig::meshDefects.
 Rig loadRig(const std::string& path, const RigLoadOptions& options = {});
 
 /// Writes the rig as a folder of OBJs (neutral as `<neutralName>.obj`, which contains "neutral") plus a rig.json.

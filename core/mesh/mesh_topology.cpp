@@ -4,38 +4,32 @@
 #include <numeric>
 #include <queue>
 
+#include "core/mesh/polygon_mesh.h"
+
 namespace blendmap::core {
+
+MeshTopology buildMeshTopology(const PolygonMesh& mesh, const Eigen::MatrixXd& vertices) {
+  const int nv = mesh.numVertices();
+  const std::vector<std::pair<int, int>> edges = mesh.edges();
+  MeshTopology t;
+  t.offsets.assign(nv + 1, 0);
+  for (const auto& [u, v] : edges) ++t.offsets[u + 1], ++t.offsets[v + 1];
+  for (int v = 0; v < nv; ++v) t.offsets[v + 1] += t.offsets[v];
+  // Edges come sorted by (u, v), u < v: every vertex receives its smaller neighbours (as the v of an edge) before
+  // its larger ones (as the u), each kind ascending, so every row is sorted without sorting it.
+  std::vector<int> fill(t.offsets.begin(), t.offsets.end() - 1);
+  t.neighbours.resize(t.offsets[nv]);
+  for (const auto& [u, v] : edges) t.neighbours[fill[u]++] = v, t.neighbours[fill[v]++] = u;
+  t.lengths.resize(t.neighbours.size());
+  for (int v = 0; v < nv; ++v)
+    for (int k = t.offsets[v]; k < t.offsets[v + 1]; ++k)
+      t.lengths[k] = (vertices.row(t.neighbours[k]) - vertices.row(v)).norm();
+  return t;
+}
 
 MeshTopology buildMeshTopology(const Eigen::MatrixXd& vertices, const std::vector<int>& faceOffsets,
                                const std::vector<int>& faceIndices) {
-  const int nv = static_cast<int>(vertices.rows());
-  const int nf = static_cast<int>(faceOffsets.size()) - 1;
-  std::vector<std::vector<int>> adj(nv);
-  for (int f = 0; f < nf; ++f) {
-    const int b = faceOffsets[f], e = faceOffsets[f + 1];
-    for (int k = b; k < e; ++k) {
-      int u = faceIndices[k], v = faceIndices[k + 1 < e ? k + 1 : b];
-      if (u == v) continue;
-      adj[u].push_back(v);
-      adj[v].push_back(u);
-    }
-  }
-  MeshTopology t;
-  t.offsets.assign(nv + 1, 0);
-  for (int v = 0; v < nv; ++v) {
-    auto& a = adj[v];
-    std::sort(a.begin(), a.end());
-    a.erase(std::unique(a.begin(), a.end()), a.end());
-    t.offsets[v + 1] = t.offsets[v] + static_cast<int>(a.size());
-  }
-  t.neighbours.reserve(t.offsets[nv]);
-  t.lengths.reserve(t.offsets[nv]);
-  for (int v = 0; v < nv; ++v)
-    for (int u : adj[v]) {
-      t.neighbours.push_back(u);
-      t.lengths.push_back((vertices.row(u) - vertices.row(v)).norm());
-    }
-  return t;
+  return buildMeshTopology(PolygonMesh(vertices, faceOffsets, faceIndices), vertices);
 }
 
 std::vector<std::pair<int, int>> MeshTopology::edges() const {

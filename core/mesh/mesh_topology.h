@@ -2,13 +2,16 @@
 // Vertex adjacency of a polygon mesh, as compressed rows (CSR), with edge lengths on the neutral.
 //
 // Used for geodesic distances (Dijkstra along mesh edges), dense-mode feature graphs (mesh edges) and connected
-// components (markers belong on the skin, not on the teeth).
+// components (markers belong on the skin, not on the teeth). The edges are PolygonMesh's (polygon_mesh.h), so the
+// edges of non-manifold faces are there too; the rows are flat because Dijkstra walks them millions of times.
 
 #include <Eigen/Core>
 #include <limits>
 #include <vector>
 
 namespace blendmap::core {
+
+class PolygonMesh;
 
 struct MeshTopology {
   std::vector<int> offsets;     ///< #V+1
@@ -22,6 +25,8 @@ struct MeshTopology {
   std::vector<int> components(int* count = nullptr) const;
 };
 
+/// Adjacency of `mesh` with edge lengths measured on `vertices` (#V by 3, rig units).
+MeshTopology buildMeshTopology(const PolygonMesh& mesh, const Eigen::MatrixXd& vertices);
 /// Adjacency of a polygon mesh: `vertices` #V by 3; face f uses faceIndices[faceOffsets[f] .. faceOffsets[f+1]).
 MeshTopology buildMeshTopology(const Eigen::MatrixXd& vertices, const std::vector<int>& faceOffsets,
                                const std::vector<int>& faceIndices);

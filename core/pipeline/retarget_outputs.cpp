@@ -207,7 +207,8 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
   out += "blendmap retarget: " + solverName(s.params.solver) + "  k_s = " + fmt("%g", s.params.ks) +
          "  k_t = " + fmt("%g", s.params.kt) + "\n";
   out += "  rig     " + r.rig().source + "  (" + std::to_string(r.rig().numVertices()) + " vertices, " +
-         std::to_string(r.rig().numPoses()) + " poses, " + std::to_string(r.labels().size()) + " pose sets)\n";
+         std::to_string(r.rig().numPoses()) + " poses, " + std::to_string(r.labels().size()) + " pose sets" +
+         (r.rig().meshDefects.empty() ? "" : ", " + r.rig().meshDefects.describe()) + ")\n";
   out += "  take    " + r.take().source + "  (" + std::to_string(nf) + " frames at " + fmt("%g", r.take().fps) +
          " fps, " + std::to_string(r.numFeatures()) + " features, " + std::to_string(r.graph().edges.size()) +
          " graph edges)\n";

@@ -6,7 +6,8 @@ add_executable(blendmap-bench
   bench_main.cpp
   bench_data.cpp
   bench_causal.cpp
-  bench_dense.cpp)
+  bench_dense.cpp
+  bench_mesh.cpp)
 target_include_directories(blendmap-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blendmap-bench PRIVATE blendmap::core benchmark::benchmark)
 target_compile_definitions(blendmap-bench PRIVATE BLENDMAP_SHARED_DATA="${BLENDMAP_ROOT}/../shared/data")

@@ -10,6 +10,8 @@
 
 #include "app/studio/picking.h"
 #include "app/studio/session.h"
+#include "core/mesh/polygon_mesh.h"
+#include "core/mesh/triangulation.h"
 #include "core/util/error.h"
 #include "render/camera.h"
 #include "render/mesh_data.h"
@@ -100,18 +102,20 @@ TEST(Camera, ProjectsTargetToCentreAndRaysInvertProjection) {
   EXPECT_LT(cam.pitch, 1.56f) << "pitch stays short of the pole";
 }
 
-TEST(MeshData, TriangulatesPolygonsAndFindsEdgesAndNormals) {
-  // Two quads sharing an edge, in the z = 0 plane.
+TEST(MeshData, TakesTheMeshModulesTrianglesEdgesAndNormals) {
+  // Two quads sharing an edge, in the z = 0 plane, as the studio prepares them (document.cpp).
   const std::vector<int> offsets{0, 4, 8};
   const std::vector<int> indices{0, 1, 4, 3, 1, 2, 5, 4};
-  const auto tris = render::triangulatePolygons(offsets, indices);
-  EXPECT_EQ(tris.size(), 12u);
-  const auto edges = render::polygonEdges(offsets, indices);
-  EXPECT_EQ(edges.size(), 14u) << "7 unique edges: the shared one once, no diagonals";
-  render::Points3f p(6, 3);
-  p << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0;
-  const render::Points3f n = render::vertexNormals(p, tris);
-  for (int v = 0; v < 6; ++v) EXPECT_NEAR(n(v, 2), 1.0f, 1e-5) << v;
+  Eigen::MatrixXd neutral(6, 3);
+  neutral << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0;
+  render::MeshData mesh;
+  mesh.triangles = core::triangulatePolygons(neutral, offsets, indices).indices;
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+  EXPECT_EQ(core::PolygonMesh(neutral, offsets, indices).edges().size(), 7u) << "the shared edge once, no diagonals";
+  mesh.dirty = 0;
+  mesh.setPositions(neutral.cast<float>());
+  EXPECT_EQ(mesh.dirty, render::kDirtyPositions | render::kDirtyNormals);
+  for (int v = 0; v < 6; ++v) EXPECT_NEAR(mesh.normals(v, 2), 1.0f, 1e-5) << v;
 }
 
 TEST(Renderer, UploadsAreLazyAndDrivenByDirtyFlags) {

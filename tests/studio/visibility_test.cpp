@@ -9,6 +9,7 @@
 #include "app/studio/document.h"
 #include "app/studio/face_coloring.h"
 #include "app/studio/visibility.h"
+#include "core/mesh/mesh_geometry.h"
 
 using namespace blendmap;
 
@@ -49,7 +50,7 @@ TEST(Visibility, APlaneInFrontHidesThePlaneBehindIt) {
   std::vector<uint32_t> tris;
   addGrid(p, tris, 10, -4, -4, 8, 0.0f);  // back plane, 121 vertices
   addGrid(p, tris, 10, -2, -2, 4, 2.0f);  // a smaller plane 2 units in front of its middle
-  const render::Points3f normals = render::vertexNormals(p, tris);
+  const render::Points3f normals = core::vertexNormals(p, tris);
   const std::vector<char> vis = studio::visibleVertices(p, normals, tris, frontCamera(), 800, 600);
   EXPECT_EQ(count(vis, 121, 242), 121) << "the front plane is all visible";
   // Back-plane vertices strictly inside the front plane's shadow are hidden, those well outside it are not.
@@ -71,7 +72,7 @@ TEST(Visibility, OutsideTheFrustumAndFacingAwayAreNotVisible) {
   addGrid(p, tris, 4, -1, -1, 2, 0.0f);        // 25 vertices in view, facing the camera
   addGrid(p, tris, 4, 40, -1, 2, 0.0f);        // 25 far to the side: outside the frustum
   addGrid(p, tris, 4, 3, -1, 2, 0.0f, false);  // 25 facing away from the camera
-  const render::Points3f normals = render::vertexNormals(p, tris);
+  const render::Points3f normals = core::vertexNormals(p, tris);
   const render::OrbitCamera cam = frontCamera();
   const std::vector<char> vis = studio::visibleVertices(p, normals, tris, cam, 800, 600);
   EXPECT_EQ(count(vis, 0, 25), 25);
@@ -101,7 +102,7 @@ TEST(Visibility, ClosedMeshesWoundInsideOutStillPassTheFacingTest) {
   for (int flip = 0; flip < 2; ++flip) {
     if (flip)
       for (size_t t = 0; t < tris.size(); t += 3) std::swap(tris[t + 1], tris[t + 2]);
-    const render::Points3f normals = render::vertexNormals(p, tris);
+    const render::Points3f normals = core::vertexNormals(p, tris);
     const std::vector<char> vis = studio::visibleVertices(p, normals, tris, frontCamera(), 640, 480);
     for (int k = 0; k < 8; ++k) EXPECT_EQ(vis[k], (k & 4) ? 1 : 0) << "corner " << k << (flip ? " (inside out)" : "");
   }
