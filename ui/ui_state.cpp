@@ -1,60 +1,40 @@
 #include "ui/ui_state.h"
 
+#include <string_view>
+#include <vector>
+
 namespace blendmap::ui {
 
 std::string viewModeName(ViewMode m) {
-  switch (m) {
-    case ViewMode::Bp:
-      return "bp";
-    case ViewMode::Independent:
-      return "independent";
-    case ViewMode::Compare:
-      return "compare";
-  }
-  return "bp";
+  return kViewModeNames.str(m);
 }
 
-bool parseViewMode(const std::string& s, ViewMode& out) {
-  if (s == "bp") return out = ViewMode::Bp, true;
-  if (s == "independent" || s == "baseline") return out = ViewMode::Independent, true;
-  if (s == "compare") return out = ViewMode::Compare, true;
+bool parseViewMode(const std::string& s, ViewMode& out, std::string* error) {
+  if (const auto m = kViewModeNames.find(s)) return out = *m, true;
+  if (error) *error = kViewModeNames.unknown(s);
   return false;
 }
 
 std::string coloringName(const Coloring& c) {
-  switch (c.kind) {
-    case ColoringKind::PoseSet:
-      return "poseset";
-    case ColoringKind::Weight:
-      return "weight:" + c.pose;
-    case ColoringKind::Error:
-      return "error";
-    case ColoringKind::Flips:
-      return "flips";
-    case ColoringKind::Plain:
-      return "plain";
-  }
-  return "poseset";
+  const std::string kind = kColoringKindNames.str(c.kind);
+  return c.kind == ColoringKind::Weight ? kind + ":" + c.pose : kind;
 }
 
 bool parseColoring(const std::string& s, Coloring& out, std::string* error) {
-  Coloring c;
-  if (s == "poseset")
-    c.kind = ColoringKind::PoseSet;
-  else if (s == "error")
-    c.kind = ColoringKind::Error;
-  else if (s == "flips")
-    c.kind = ColoringKind::Flips;
-  else if (s == "plain")
-    c.kind = ColoringKind::Plain;
-  else if (s.rfind("weight:", 0) == 0 && s.size() > 7) {
-    c.kind = ColoringKind::Weight;
-    c.pose = s.substr(7);
-  } else {
-    if (error) *error = "unknown colouring '" + s + "' (use poseset, weight:<pose>, error, flips or plain)";
+  // "weight:<pose>" names a pose; every other kind is its bare name.
+  const size_t colon = s.find(':');
+  const auto kind = kColoringKindNames.find(std::string_view(s).substr(0, colon));
+  const bool weight = kind == ColoringKind::Weight;
+  if (!kind || weight != (colon != std::string::npos) || (weight && colon + 1 == s.size())) {
+    if (error) {
+      std::vector<std::string> names = kColoringKindNames.names();
+      for (std::string& n : names)
+        if (n == kColoringKindNames.name(ColoringKind::Weight)) n += ":<pose>";
+      *error = "unknown colouring '" + s + "' (use " + core::joinNames(names) + ")";
+    }
     return false;
   }
-  out = c;
+  out = Coloring{*kind, weight ? s.substr(colon + 1) : std::string()};
   return true;
 }
 

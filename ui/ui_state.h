@@ -4,10 +4,22 @@
 
 #include <string>
 
+#include "core/util/enum_names.h"
+
 namespace blendmap::ui {
 
 /// Which solution the viewport shows: BP, the independent baseline, or both side by side with one camera.
 enum class ViewMode { Bp, Independent, Compare };
+
+/// The names of ViewMode (--view, sessions, screenshots' JSON); "baseline" is still read.
+inline constexpr core::EnumNames<ViewMode, 4> kViewModeNames{
+    "view mode",
+    {{
+        {ViewMode::Bp, "bp"},
+        {ViewMode::Independent, "independent"},
+        {ViewMode::Compare, "compare"},
+        {ViewMode::Independent, "baseline", core::EnumAlias::Yes},
+    }}};
 
 /// How the face is coloured.
 enum class ColoringKind {
@@ -17,6 +29,16 @@ enum class ColoringKind {
   Flips,    ///< where the owning feature's pose set changed since the previous frame
   Plain,    ///< skin grey, for looking at the shape
 };
+
+/// The names of ColoringKind; Weight is written "weight:<pose>" (coloringName).
+inline constexpr core::EnumNames<ColoringKind, 5> kColoringKindNames{"colouring",
+                                                                     {{
+                                                                         {ColoringKind::PoseSet, "poseset"},
+                                                                         {ColoringKind::Weight, "weight"},
+                                                                         {ColoringKind::Error, "error"},
+                                                                         {ColoringKind::Flips, "flips"},
+                                                                         {ColoringKind::Plain, "plain"},
+                                                                     }}};
 
 struct Coloring {
   ColoringKind kind = ColoringKind::PoseSet;
@@ -67,7 +89,8 @@ struct PlaybackState {
 };
 
 std::string viewModeName(ViewMode m);  ///< "bp", "independent", "compare"
-bool parseViewMode(const std::string& s, ViewMode& out);
+/// Parses the names of kViewModeNames; false (with `error` naming the accepted ones) for anything else.
+bool parseViewMode(const std::string& s, ViewMode& out, std::string* error = nullptr);
 std::string coloringName(const Coloring& c);  ///< "poseset", "weight:<pose>", "error", "flips", "plain"
 /// Parses the names coloringName writes; false (with `error` filled) for anything else.
 bool parseColoring(const std::string& s, Coloring& out, std::string* error = nullptr);

@@ -143,9 +143,9 @@ int main(int argc, char** argv) try {
       }
       const double ratio = denseRatio(rig, r, s, [&](int f, Eigen::MatrixXd& m) { blender.blend(sets[f], m); });
       std::printf(
-          "masked global, %s blend, %d poses per feature: dense/do-nothing %.3f (%.2fx global), %.1f active "
+          "masked global, %-9s blend, %d poses per feature: dense/do-nothing %.3f (%.2fx global), %.1f active "
           "poses/frame, %.3f flips\n",
-          mode == SetBlendMode::PerPose ? "per-pose " : "partition", k, ratio, ratio / reference, poses / nf,
+          kSetBlendModeNames.str(mode).c_str(), k, ratio, ratio / reference, poses / nf,
           static_cast<double>(flips) / (static_cast<double>(F) * (nf - 1)));
     }
   return 0;

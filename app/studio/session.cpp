@@ -269,10 +269,8 @@ Session sessionFromJson(const core::Json& j, const std::string& sessionPath) {
       s.camera.sceneRadius = static_cast<float>(c.number("scene_radius", s.camera.sceneRadius, kLength));
     }
     if (const Section v = top.section("view"); v) {
-      if (!ui::parseViewMode(v.string("mode", "bp"), s.view.mode))
-        throw core::Error(v.name("mode") + ": unknown view mode \"" + v.string("mode", "") +
-                          "\" (bp, independent or compare)");
       std::string err;
+      if (!ui::parseViewMode(v.string("mode", "bp"), s.view.mode, &err)) throw core::Error(v.name("mode") + ": " + err);
       if (!ui::parseColoring(v.string("coloring", "poseset"), s.view.coloring, &err))
         throw core::Error(v.name("coloring") + ": " + err);
       if (const Section l = v.section("layers"); l) {

@@ -15,6 +15,7 @@
 
 #include "core/formats/rig.h"
 #include "core/formats/take.h"
+#include "core/util/enum_names.h"
 
 namespace blendmap::core {
 
@@ -22,6 +23,14 @@ enum class DisplacementReference {
   RigNeutral,    ///< r = x(f) - P0(v): method.md's definition; right when the take was made on this rig
   NeutralFrame,  ///< r = x(f) - x(neutral frame): transfers motion, not shape; right for real actors
 };
+
+/// The names of DisplacementReference (--displacement, presets): what the displacement is relative to.
+inline constexpr EnumNames<DisplacementReference, 2> kDisplacementReferenceNames{
+    "displacement reference",
+    {{
+        {DisplacementReference::RigNeutral, "rig"},
+        {DisplacementReference::NeutralFrame, "take"},
+    }}};
 
 struct AlignmentOptions {
   /// Frame number (as in the take file) of the neutral frame; -1 = the take's first frame.

@@ -18,6 +18,7 @@
 
 #include "core/blend/pose_set_weights.h"
 #include "core/mesh/mesh_topology.h"
+#include "core/util/enum_names.h"
 
 namespace blendmap::core {
 
@@ -25,6 +26,13 @@ enum class SetBlendMode {
   Partition,  ///< method.md: plain partition of unity over features
   PerPose,    ///< each pose normalised over the features whose set contains it
 };
+
+/// The names of SetBlendMode (--blend, presets).
+inline constexpr EnumNames<SetBlendMode, 2> kSetBlendModeNames{"blend mode",
+                                                               {{
+                                                                   {SetBlendMode::Partition, "partition"},
+                                                                   {SetBlendMode::PerPose, "per-pose"},
+                                                               }}};
 
 struct PoseSetBlendOptions {
   /// How on-surface vertices combine their features' weights.

@@ -11,6 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "core/util/enum_names.h"
 
 namespace blendmap::core {
 
@@ -18,6 +21,13 @@ enum class WeightDomain {
   Simplex,  ///< wa, wb >= 0 and wa + wb <= 1 (convex combination with the neutral; the paper)
   Box,      ///< 0 <= wa <= 1 and 0 <= wb <= 1 independently
 };
+
+/// The names of WeightDomain (--weights, presets).
+inline constexpr EnumNames<WeightDomain, 2> kWeightDomainNames{"weight domain",
+                                                               {{
+                                                                   {WeightDomain::Simplex, "simplex"},
+                                                                   {WeightDomain::Box, "box"},
+                                                               }}};
 
 template <typename T>
 struct PairFit {

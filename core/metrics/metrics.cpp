@@ -1,5 +1,6 @@
 #include "core/metrics/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -7,39 +8,19 @@ namespace blendmap::core {
 
 void labelMetrics(const std::vector<std::vector<int>>& labels, const FeatureGraph& graph, const LabelSet& labelSet,
                   TakeMetrics& out) {
-  const int nf = static_cast<int>(labels.size());
-  out.frameFlips.assign(nf, 0);
-  out.framePoses.assign(nf, 0);
-  if (nf == 0) return;
-  long flips = 0, flipSamples = 0;
-  double disc = 0.0, poses = 0.0;
   std::vector<char> used(labelSet.numPoses());
-  for (int f = 0; f < nf; ++f) {
-    const auto& t = labels[f];
-    if (f > 0) {
-      int n = 0;
-      for (size_t i = 0; i < t.size(); ++i) n += t[i] != labels[f - 1][i];
-      out.frameFlips[f] = n;
-      flips += n;
-      flipSamples += static_cast<long>(t.size());
-    }
-    if (!graph.edges.empty()) {
-      int differ = 0;
-      for (const auto& [i, j] : graph.edges) differ += t[i] != t[j];
-      disc += static_cast<double>(differ) / graph.edges.size();
-    }
-    std::fill(used.begin(), used.end(), 0);
-    int distinct = 0;
-    for (int l : t) {
-      for (int p : {labelSet.poseA(l), labelSet.poseB(l)})
-        if (!used[p]) used[p] = 1, ++distinct;
-    }
-    out.framePoses[f] = distinct;
-    poses += distinct;
-  }
-  out.labelFlips = flipSamples ? static_cast<double>(flips) / flipSamples : 0.0;
-  out.edgeDiscontinuity = graph.edges.empty() ? 0.0 : disc / nf;
-  out.posesPerFrame = poses / nf;
+  labelingMetrics(
+      labels, graph,
+      [&](const std::vector<int>& t) {
+        std::fill(used.begin(), used.end(), 0);
+        int distinct = 0;
+        for (int l : t) {
+          for (int p : {labelSet.poseA(l), labelSet.poseB(l)})
+            if (!used[p]) used[p] = 1, ++distinct;
+        }
+        return distinct;
+      },
+      out);
 }
 
 MetricsAccumulator::MetricsAccumulator(const Eigen::MatrixXd& neutral, std::vector<int> moving)

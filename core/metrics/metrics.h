@@ -43,6 +43,40 @@ struct TakeMetrics {
   bool hasTruth() const { return !frameDenseRms.empty(); }
 };
 
+/// The label metrics of any per-feature labeling (`labels` frames by features, compared with !=): fills labelFlips,
+/// edgeDiscontinuity, posesPerFrame, frameFlips and framePoses; `posesUsed(frame)` counts the distinct poses of one
+/// frame's labels. labelMetrics (pose pairs) and poseSetMetrics (pose-set masks) are this with their own count.
+template <class Label, class PosesUsed>
+void labelingMetrics(const std::vector<std::vector<Label>>& labels, const FeatureGraph& graph, PosesUsed&& posesUsed,
+                     TakeMetrics& out) {
+  const int nf = static_cast<int>(labels.size());
+  out.frameFlips.assign(nf, 0);
+  out.framePoses.assign(nf, 0);
+  if (nf == 0) return;
+  long flips = 0, flipSamples = 0;
+  double disc = 0.0, poses = 0.0;
+  for (int f = 0; f < nf; ++f) {
+    const auto& t = labels[f];
+    if (f > 0) {
+      int n = 0;
+      for (size_t i = 0; i < t.size(); ++i) n += t[i] != labels[f - 1][i];
+      out.frameFlips[f] = n;
+      flips += n;
+      flipSamples += static_cast<long>(t.size());
+    }
+    if (!graph.edges.empty()) {
+      int differ = 0;
+      for (const auto& [i, j] : graph.edges) differ += t[i] != t[j];
+      disc += static_cast<double>(differ) / graph.edges.size();
+    }
+    out.framePoses[f] = posesUsed(t);
+    poses += out.framePoses[f];
+  }
+  out.labelFlips = flipSamples ? static_cast<double>(flips) / flipSamples : 0.0;
+  out.edgeDiscontinuity = graph.edges.empty() ? 0.0 : disc / nf;
+  out.posesPerFrame = poses / nf;
+}
+
 /// Label-only metrics of a sequence of per-frame labelings (frames by features).
 void labelMetrics(const std::vector<std::vector<int>>& labels, const FeatureGraph& graph, const LabelSet& labelSet,
                   TakeMetrics& out);

@@ -95,23 +95,4 @@ FeatureGraph buildFeatureGraph(const Rig& rig, const MeshTopology& topology, con
   return g;
 }
 
-std::string graphKindName(GraphKind kind) {
-  switch (kind) {
-    case GraphKind::GeodesicVoronoi:
-      return "geodesic";
-    case GraphKind::KNearest:
-      return "knn";
-    case GraphKind::MeshEdges:
-      return "mesh";
-  }
-  return "?";
-}
-
-GraphKind parseGraphKind(const std::string& name) {
-  if (name == "geodesic" || name == "voronoi") return GraphKind::GeodesicVoronoi;
-  if (name == "knn") return GraphKind::KNearest;
-  if (name == "mesh") return GraphKind::MeshEdges;
-  throw Error("unknown graph kind '" + name + "' (use geodesic, knn or mesh)");
-}
-
 }  // namespace blendmap::core

@@ -11,10 +11,20 @@
 
 #include "core/formats/rig.h"
 #include "core/mesh/mesh_topology.h"
+#include "core/util/enum_names.h"
 
 namespace blendmap::core {
 
 enum class GraphKind { GeodesicVoronoi, KNearest, MeshEdges };
+
+/// The names of GraphKind (--graph, presets, report.json's graph.kind); "voronoi" is still read.
+inline constexpr EnumNames<GraphKind, 4> kGraphKindNames{"graph kind",
+                                                         {{
+                                                             {GraphKind::GeodesicVoronoi, "geodesic"},
+                                                             {GraphKind::KNearest, "knn"},
+                                                             {GraphKind::MeshEdges, "mesh"},
+                                                             {GraphKind::GeodesicVoronoi, "voronoi", EnumAlias::Yes},
+                                                         }}};
 
 struct FeatureGraphOptions {
   /// How neighbours are found.
@@ -42,7 +52,12 @@ FeatureGraph buildFeatureGraph(const Rig& rig, const MeshTopology& topology, con
 /// Builds the adjacency lists from an edge list (dedupes, drops self loops); used by tests and by the builders.
 FeatureGraph graphFromEdges(int numFeatures, std::vector<std::pair<int, int>> edges);
 
-std::string graphKindName(GraphKind kind);
-GraphKind parseGraphKind(const std::string& name);
+inline std::string graphKindName(GraphKind kind) {
+  return kGraphKindNames.str(kind);
+}
+/// Throws Error listing the accepted names for an unknown one.
+inline GraphKind parseGraphKind(const std::string& name) {
+  return kGraphKindNames.parse(name);
+}
 
 }  // namespace blendmap::core

@@ -95,13 +95,15 @@ float PatchCostModel::scale(const FrameProjection& frame, int i) const {
   return options_.normalise ? static_cast<float>(1.0 / (frame.present[i] * sigma2_)) : 1.0f;
 }
 
-void PatchCostModel::unaryFeature(const FrameProjection& frame, int i, float* out) const {
-  const int L = labels_.size();
+float PatchCostModel::scaleOrClear(const FrameProjection& frame, int i, float* out) const {
   const float s = scale(frame, i);
-  if (s == 0.0f) {
-    std::fill(out, out + L, 0.0f);
-    return;
-  }
+  if (s == 0.0f) std::fill(out, out + labels_.size(), 0.0f);
+  return s;
+}
+
+void PatchCostModel::unaryFeature(const FrameProjection& frame, int i, float* out) const {
+  const float s = scaleOrClear(frame, i, out);
+  if (s == 0.0f) return;
   const Eigen::MatrixXf& G = gramOf(frame, i);
   const float* diag = diag_.data() + static_cast<size_t>(i) * numPoses_;
   float partialDiag[kMaxStackPoses];
@@ -116,12 +118,8 @@ void PatchCostModel::unaryFeature(const FrameProjection& frame, int i, float* ou
 }
 
 void PatchCostModel::unaryFeatureReference(const FrameProjection& frame, int i, float* out) const {
-  const int L = labels_.size();
-  const float s = scale(frame, i);
-  if (s == 0.0f) {
-    std::fill(out, out + L, 0.0f);
-    return;
-  }
+  const float s = scaleOrClear(frame, i, out);
+  if (s == 0.0f) return;
   const Eigen::MatrixXf& G = gramOf(frame, i);
   const float* b = frame.b.col(i).data();
   const float c = frame.c[i];

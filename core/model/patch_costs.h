@@ -73,6 +73,8 @@ class PatchCostModel {
   const Eigen::MatrixXf& gramOf(const FrameProjection& frame, int i) const {
     return frame.gram[i] < 0 ? G_[i] : frame.partialGrams[frame.gram[i]];
   }
+  /// scale(frame, i); when that is 0 (no marker of the patch present) the L costs in `out` are zeroed as well.
+  float scaleOrClear(const FrameProjection& frame, int i, float* out) const;
   CostOptions options_;
   int numPoses_ = 0;
   LabelSet labels_;

@@ -4,14 +4,15 @@
 //
 // An enum's header declares its table next to the enum:
 //
-//   inline constexpr EnumNames<GraphKind, 4> kGraphKindNames{{{
+//   inline constexpr EnumNames<GraphKind, 4> kGraphKindNames{"graph kind", {{
 //       {GraphKind::GeodesicVoronoi, "geodesic"}, {GraphKind::KNearest, "knn"}, {GraphKind::MeshEdges, "mesh"},
 //       {GraphKind::GeodesicVoronoi, "voronoi", EnumAlias::Yes},  // still read, never written
 //   }}};
 //
-// and its users call kGraphKindNames.name(kind), kGraphKindNames.parse(text, "graph kind") (throws Error naming the
-// accepted names) or kGraphKindNames.find(text) (no throw). The first entry of a value is its name; aliases are
-// parsed but neither written nor listed.
+// and its users call kGraphKindNames.str(kind), kGraphKindNames.parse(text) (throws Error "unknown graph kind 'x'
+// (use geodesic, knn or mesh)") or kGraphKindNames.find(text) (no throw); a command line builds its help text and
+// its check from names() or list("|"). The first entry of a value is its name; aliases are parsed but neither
+// written nor listed.
 
 #include <array>
 #include <cstddef>
@@ -24,6 +25,16 @@
 
 namespace blendmap::core {
 
+/// Names for a message: "a, b or c"; with a `separator`, that between all of them instead (e.g. "|" for help text).
+inline std::string joinNames(const std::vector<std::string>& names, std::string_view separator = {}) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += !separator.empty() ? std::string(separator) : (i + 1 == names.size() ? " or " : ", ");
+    out += names[i];
+  }
+  return out;
+}
+
 enum class EnumAlias { No, Yes };
 
 template <class E>
@@ -35,6 +46,7 @@ struct EnumName {
 
 template <class E, std::size_t N>
 struct EnumNames {
+  std::string_view what;  ///< what the names name, for messages ("graph kind")
   std::array<EnumName<E>, N> entries;
 
   /// The name of `value` ("?" for a value the table lacks, which a test of each table rules out).
@@ -53,9 +65,13 @@ struct EnumNames {
   }
 
   /// The value named `text`; otherwise throws Error "unknown <what> '<text>' (use a, b or c)".
-  E parse(std::string_view text, std::string_view what) const {
+  E parse(std::string_view text) const {
     if (const auto v = find(text)) return *v;
-    throw Error("unknown " + std::string(what) + " '" + std::string(text) + "' (use " + list() + ")");
+    throw Error(unknown(text));
+  }
+  /// The message for a name the table lacks.
+  std::string unknown(std::string_view text) const {
+    return "unknown " + std::string(what) + " '" + std::string(text) + "' (use " + list() + ")";
   }
 
   /// The names that are written (no aliases), in table order.
@@ -67,15 +83,7 @@ struct EnumNames {
   }
 
   /// The accepted names for a message: "a, b or c" (`separator` between all of them instead, e.g. "|").
-  std::string list(std::string_view separator = {}) const {
-    const std::vector<std::string> n = names();
-    std::string out;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      if (i > 0) out += !separator.empty() ? std::string(separator) : (i + 1 == n.size() ? " or " : ", ");
-      out += n[i];
-    }
-    return out;
-  }
+  std::string list(std::string_view separator = {}) const { return joinNames(names(), separator); }
 };
 
 }  // namespace blendmap::core

@@ -39,7 +39,14 @@ TEST(UiState, ColoringNamesRoundTrip) {
   ui::ViewMode m;
   EXPECT_TRUE(ui::parseViewMode("compare", m));
   EXPECT_EQ(m, ui::ViewMode::Compare);
-  EXPECT_FALSE(ui::parseViewMode("both", m));
+  EXPECT_FALSE(ui::parseViewMode("both", m, &err));
+  EXPECT_EQ(err, "unknown view mode 'both' (use bp, independent or compare)");
+  // The old spelling is still read and written the new way.
+  EXPECT_TRUE(ui::parseViewMode("baseline", m));
+  EXPECT_EQ(ui::viewModeName(m), "independent");
+  for (const std::string bad : {"weight", "poseset:jawOpen", "error:x"}) EXPECT_FALSE(ui::parseColoring(bad, c)) << bad;
+  EXPECT_FALSE(ui::parseColoring("rainbow", c, &err));
+  EXPECT_EQ(err, "unknown colouring 'rainbow' (use poseset, weight:<pose>, error, flips or plain)");
 }
 
 TEST(Layout, ViewportsFillTheMiddleBetweenThePanels) {
