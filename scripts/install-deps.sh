@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libopenmesh-dev
+  libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libopenmesh-dev libcli11-dev
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0 libepoxy-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth ccache

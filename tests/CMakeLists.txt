@@ -11,12 +11,21 @@ target_compile_definitions(blendmap_test_support PRIVATE
   BLENDMAP_SHARED_DATA="${BLENDMAP_ROOT}/../shared/data"
   BLENDMAP_CLI="$<TARGET_FILE:blendmap>"
   BLENDMAP_SOURCE_DIR="${BLENDMAP_ROOT}")
+# The CLI tests check that blendmap and blendmap-studio enforce the limits of the options they share alike.
+if(TARGET blendmap-studio)
+  target_compile_definitions(blendmap_test_support PRIVATE BLENDMAP_STUDIO_BIN="$<TARGET_FILE:blendmap-studio>")
+else()
+  target_compile_definitions(blendmap_test_support PRIVATE BLENDMAP_STUDIO_BIN="")
+endif()
 
 # One binary for the library's suites: every tests/core/*_test.cpp.
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
 add_executable(blendmap_core_tests ${CORE_TESTS})
 target_link_libraries(blendmap_core_tests PRIVATE blendmap_test_support GTest::gtest GTest::gtest_main)
 add_dependencies(blendmap_core_tests blendmap)
+if(TARGET blendmap-studio)
+  add_dependencies(blendmap_core_tests blendmap-studio)
+endif()
 gtest_discover_tests(blendmap_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # blendmap-studio's suites (logic without a window, and the real window under xvfb-run).

@@ -1,11 +1,12 @@
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
-#include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/solve_options.h"
+#include "app/options/command_line.h"
 #include "core/demo/demo_scene.h"
 #include "core/formats/pc2.h"
 #include "core/formats/rig_io.h"
@@ -25,21 +26,23 @@ std::string cell(double v, const char* f = "%.4f") {
 }
 }  // namespace
 
-int runDemo(int argc, char** argv) {
-  Args a("demo", "blendmap demo [--out <dir>]",
-         "Runs the whole pipeline on the embedded default: a demo rig and a 10.5 s marker take made by our own code\n"
-         "(48 markers in millimetres, head motion, noise, occlusion, ground truth). Solves it with BP and with the\n"
-         "independent baseline, writes both results and prints how they compare.");
-  a.option("out", "DIR", "output folder", "blendmap-demo").option("quiet", "", "print only where the outputs are");
-  declareSolveOptions(a);
-  if (!a.parse(argc, argv, 2)) {
-    std::cout << a.help();
-    return 0;
-  }
-  const std::string out = a.str("out", "blendmap-demo");
+int runDemo(const std::vector<std::string>& args) {
+  using namespace options;
+  CLI::App a(
+      "Runs the whole pipeline on the embedded default: a demo rig and a 10.5 s marker take made by our own code\n"
+      "(48 markers in millimetres, head motion, noise, occlusion, ground truth). Solves it with BP and with the\n"
+      "independent baseline, writes both results and prints how they compare.",
+      "blendmap demo");
+  setSynopsis(a, "blendmap demo [--out <dir>]");
+  std::string out = "blendmap-demo";
+  bool quiet = false;
+  add(a, TextOption{"out", "DIR", "output folder", "blendmap-demo"}, out);
+  add(a, FlagOption{"quiet", "print only where the outputs are"}, quiet);
+  SolveOptionValues solve;
+  declareSolveOptions(a, solve);
+  if (!parseCommandLine(a, args)) return 0;
   core::RetargetJob job;
-  readSolveOptions(a, job);
-  const bool quiet = a.has("quiet");
+  readSolveOptions(a, solve, job);
   namespace fs = std::filesystem;
   {
     std::error_code ec;

@@ -1,14 +1,16 @@
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
-#include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/eval/eval_figures.h"
 #include "app/eval/eval_report.h"
 #include "app/eval/eval_takes.h"
 #include "app/eval/eval_variants.h"
 #include "app/eval/face_render.h"
+#include "app/options/command_line.h"
+#include "app/options/option_spec.h"
 #include "core/formats/rig_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -16,40 +18,52 @@
 
 namespace blendmap::app {
 
-int runEval(int argc, char** argv) {
-  Args a("eval",
-         "blendmap eval --rig <ict-facekit> [--livelink <take.csv>] [--animface <dir> --map <map.csv>] --out <dir>",
-         "Runs takes x solvers x a parameter sweep in process and writes results/*.md tables, a runs CSV and PNG\n"
-         "plots (see results/README.md for the commands that regenerate the committed results).");
-  a.option("rig", "PATH", "rig folder (ICT-FaceKit)")
-      .option("livelink", "PATH", "Live Link Face CSV: adds the ICT-FaceKit + Live Link take (ground truth)")
-      .option("animface", "DIR", "folder with JawMoCap.ma and EyebrowsMoCap.ma: adds the AnimFace takes")
-      .option("map", "PATH", "marker map of the AnimFace markers on the rig", "assets/maps/animface_ict.csv")
-      .option("take", "PATH", "any other take file (markers v<index> or --take-map), named 'take' in the results")
-      .option("take-map", "PATH", "marker map for --take")
-      .option("take-truth", "PATH", "truth PC2 for --take (dense RMS)")
-      .option("take-options", "OPTIONS", "retarget options every variant gets on --take (e.g. \"--holdout 4\")")
-      .option("takes", "LIST", "comma-separated subset of ict,ict_holdout,jaw,eyebrows", "all that are given")
-      .option("variants", "PATH", "variants file (family ; name ; sweep ; options per line)", "the built-in list")
-      .option("only", "LIST", "comma-separated families to run (e.g. bp,global)", "all")
-      .option("stride", "N", "AnimFace: keep every N-th frame", "1")
-      .option("holdout", "K", "AnimFace (and ict_holdout): hide every K-th marker", "5")
-      .option("featured", "LIST", "variants (names) shown over time and side by side",
-              "independent, bp k=0.1, the best global and the best other local variant")
-      .option("no-figures", "", "write the tables only")
-      .option("out", "DIR", "output folder for the tables, CSV and plots")
-      .option("quiet", "", "print nothing but errors");
-  if (!a.parse(argc, argv, 2)) {
-    std::cout << a.help();
-    return 0;
-  }
-  const std::string outDir = a.required("out");
-  const bool quiet = a.has("quiet");
-  const int holdout = static_cast<int>(a.integer("holdout", 5, 2, 1000));
-  const int stride = static_cast<int>(a.integer("stride", 1, 1, 1000));
-  std::vector<EvalVariant> variants = a.has("variants") ? readVariants(a.str("variants")) : defaultVariants();
-  if (a.has("only")) {
-    std::vector<std::string> fam = core::splitFields(a.str("only"), ',');
+int runEval(const std::vector<std::string>& args) {
+  using namespace options;
+  CLI::App a(
+      "Runs takes x solvers x a parameter sweep in process and writes results/*.md tables, a runs CSV and PNG\n"
+      "plots (see results/README.md for the commands that regenerate the committed results).",
+      "blendmap eval");
+  setSynopsis(
+      a, "blendmap eval --rig <ict-facekit> [--livelink <take.csv>] [--animface <dir> --map <map.csv>] --out <dir>");
+  std::string rigPath, livelink, animface, map = "assets/maps/animface_ict.csv", takePath, takeMap, takeTruth,
+                                           takeOptions, takesList, variantsPath, only, featuredList, outDir;
+  int stride = 1, holdout = 5;
+  bool noFigures = false, quiet = false;
+  add(a, TextOption{"rig", "PATH", "rig folder (ICT-FaceKit)"}, rigPath);
+  add(a, TextOption{"livelink", "PATH", "Live Link Face CSV: adds the ICT-FaceKit + Live Link take (ground truth)"},
+      livelink);
+  add(a, TextOption{"animface", "DIR", "folder with JawMoCap.ma and EyebrowsMoCap.ma: adds the AnimFace takes"},
+      animface);
+  add(a, TextOption{"map", "PATH", "marker map of the AnimFace markers on the rig", "assets/maps/animface_ict.csv"},
+      map);
+  add(a,
+      TextOption{"take", "PATH", "any other take file (markers v<index> or --take-map), named 'take' in the results"},
+      takePath);
+  add(a, TextOption{"take-map", "PATH", "marker map for --take"}, takeMap);
+  add(a, TextOption{"take-truth", "PATH", "truth PC2 for --take (dense RMS)"}, takeTruth);
+  add(a, TextOption{"take-options", "OPTIONS", "retarget options every variant gets on --take (e.g. \"--holdout 4\")"},
+      takeOptions);
+  add(a, TextOption{"takes", "LIST", "comma-separated subset of ict,ict_holdout,jaw,eyebrows", "all that are given"},
+      takesList);
+  add(a,
+      TextOption{"variants", "PATH", "variants file (family ; name ; sweep ; options per line)", "the built-in list"},
+      variantsPath);
+  add(a, TextOption{"only", "LIST", "comma-separated families to run (e.g. bp,global)", "all"}, only);
+  add(a, IntOption{"stride", "N", 1, 1, 1000, "AnimFace: keep every N-th frame"}, stride);
+  add(a, IntOption{"holdout", "K", 5, 2, 1000, "AnimFace (and ict_holdout): hide every K-th marker"}, holdout);
+  add(a,
+      TextOption{"featured", "LIST", "variants (names) shown over time and side by side",
+                 "independent, bp k=0.1, the best global and the best other local variant"},
+      featuredList);
+  add(a, FlagOption{"no-figures", "write the tables only"}, noFigures);
+  add(a, TextOption{"out", "DIR", "output folder for the tables, CSV and plots"}, outDir);
+  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  if (!parseCommandLine(a, args)) return 0;
+  for (const char* name : {"out", "rig"}) require(a, name);
+  std::vector<EvalVariant> variants = !variantsPath.empty() ? readVariants(variantsPath) : defaultVariants();
+  if (!only.empty()) {
+    std::vector<std::string> fam = core::splitFields(only, ',');
     std::vector<EvalVariant> keep;
     for (auto& v : variants)
       for (auto& f : fam)
@@ -57,7 +71,7 @@ int runEval(int argc, char** argv) {
     variants = keep;
   }
   std::vector<std::string> wanted;
-  if (a.has("takes")) wanted = core::splitFields(a.str("takes"), ',');
+  if (!takesList.empty()) wanted = core::splitFields(takesList, ',');
   auto want = [&](const std::string& t) {
     if (wanted.empty()) return true;
     for (auto& w : wanted)
@@ -65,14 +79,14 @@ int runEval(int argc, char** argv) {
     return false;
   };
 
-  const core::Rig rig = core::loadRig(a.required("rig"));
+  const core::Rig rig = core::loadRig(rigPath);
   std::vector<EvalTake> takes;
-  if (a.has("livelink")) {
-    if (want("ict")) takes.push_back(ictLiveLinkTake(rig, a.str("livelink")));
-    if (want("ict_holdout")) takes.push_back(ictLiveLinkTake(rig, a.str("livelink"), holdout));
+  if (!livelink.empty()) {
+    if (want("ict")) takes.push_back(ictLiveLinkTake(rig, livelink));
+    if (want("ict_holdout")) takes.push_back(ictLiveLinkTake(rig, livelink, holdout));
   }
-  if (a.has("animface")) {
-    const std::string dir = a.str("animface"), map = a.str("map", "assets/maps/animface_ict.csv");
+  if (!animface.empty()) {
+    const std::string& dir = animface;
     if (want("jaw"))
       takes.push_back(animFaceTake(rig, "animface_jaw", "AnimFace Jaw (real optical mocap, 41 markers)",
                                    dir + "/JawMoCap.ma", map, "", holdout, stride));
@@ -81,8 +95,7 @@ int runEval(int argc, char** argv) {
                                    dir + "/EyebrowsMoCap.ma", map, "NoseTop,NoseHead,NoseHead_L,NoseHead_R", holdout,
                                    stride));
   }
-  if (a.has("take"))
-    takes.push_back(fileTake(rig, a.str("take"), a.str("take-map"), a.str("take-truth"), a.str("take-options")));
+  if (!takePath.empty()) takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions));
   if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink, --animface or --take)");
   std::filesystem::create_directories(outDir);
   std::vector<EvalRun> all;
@@ -90,7 +103,7 @@ int runEval(int argc, char** argv) {
     std::vector<EvalRun> runs;
     std::vector<PoseSetPanel> panels;
     int renderFrame = -1;
-    const bool figures = !a.has("no-figures");
+    const bool figures = !noFigures;
     const int first = 0, last = rig.numVertices() > 9408 ? 9408 : rig.numVertices() - 1;  // ICT-FaceKit: face area
     for (const auto& v : variants) {
       EvalRun r = runEvalVariant(rig, t, v, [&](const core::Retargeter& rt, const core::TakeSolution& sol) {
@@ -116,8 +129,8 @@ int runEval(int argc, char** argv) {
     core::writeFileAtomic(outDir + "/" + t.name + ".md", "## " + t.title + "\n\n" + runsTableMarkdown(t, runs));
     if (figures) {
       std::vector<std::string> featured;
-      if (a.has("featured")) {
-        featured = core::splitFields(a.str("featured"), ',');
+      if (!featuredList.empty()) {
+        featured = core::splitFields(featuredList, ',');
       } else {
         const EvalRun *bestGlobal = nullptr, *bestLocal = nullptr;
         for (const auto& r : runs) {

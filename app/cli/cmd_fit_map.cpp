@@ -1,10 +1,13 @@
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
-#include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/eval/face_render.h"
+#include "app/options/command_line.h"
+#include "app/options/option_spec.h"
 #include "core/align/map_fit.h"
 #include "core/formats/marker_map_edit.h"
 #include "core/formats/rig_io.h"
@@ -14,47 +17,55 @@
 
 namespace blendmap::app {
 
-int runFitMap(int argc, char** argv) {
-  Args a(
-      "fit-map",
-      "blendmap fit-map --rig <rig> --take <take> --landmarks <landmarks.csv> [--landmark-json <vertex_indices.json>]\n"
-      "                        [--candidates 0-6705] [--frame N] [--refine N] --out <map.csv> [--overlay <png>]",
+int runFitMap(const std::vector<std::string>& args) {
+  using namespace options;
+  CLI::App a(
       "Makes a marker map for a take whose markers were never on the rig: a similarity transform fitted on a few\n"
       "named landmark markers (marker,vertex or marker,landmark rows) takes the chosen frame onto the rig neutral,\n"
-      "and every marker snaps to the nearest candidate vertex. Writes marker,vertex CSV and optionally an overlay.");
-  a.option("rig", "PATH", "rig folder or rig.json")
-      .option("take", "PATH", "marker take (CSV, TRC, Maya ASCII .ma, C3D)")
-      .option("landmarks", "PATH", "CSV marker,vertex or marker,landmark (landmark: index into --landmark-json)")
-      .option("landmark-json", "PATH", "ICT-FaceKit vertex_indices.json (its idx_to_landmark_verts)")
-      .option("candidates", "RANGES", "vertices markers may snap to, e.g. 0-6705", "every vertex")
-      .option("frame", "N", "frame number of the take used (a neutral expression)", "first frame")
-      .option("refine", "N", "rounds of refitting the similarity on all snapped markers", "0")
-      .option("keep-landmark-vertices", "", "landmark markers take their listed vertex instead of snapping")
-      .option("out", "PATH", "output marker map CSV")
-      .option("overlay", "PATH", "PNG: the rig neutral with the aligned markers (dots) and their vertices (rings)")
-      .option("quiet", "", "print nothing but errors");
-  if (!a.parse(argc, argv, 2)) {
-    std::cout << a.help();
-    return 0;
-  }
-  const core::Rig rig = core::loadRig(a.required("rig"));
-  const core::Take take = core::loadTake(a.required("take"));
-  std::vector<int> landmarkVertices;
-  if (a.has("landmark-json")) landmarkVertices = core::readIctLandmarkVertices(a.str("landmark-json"));
+      "and every marker snaps to the nearest candidate vertex. Writes marker,vertex CSV and optionally an overlay.",
+      "blendmap fit-map");
+  setSynopsis(
+      a,
+      "blendmap fit-map --rig <rig> --take <take> --landmarks <landmarks.csv> [--landmark-json <vertex_indices.json>]\n"
+      "                        [--candidates 0-6705] [--frame N] [--refine N] --out <map.csv> [--overlay <png>]");
+  std::string rigPath, takePath, landmarks, landmarkJson, candidates, out, overlay;
+  bool quiet = false;
   core::MapFitOptions o;
-  o.landmarks = core::readMapLandmarks(a.required("landmarks"), landmarkVertices, rig.numVertices());
-  if (a.has("candidates")) o.candidates = core::parseVertexRanges(a.str("candidates"), rig.numVertices());
-  o.frame = static_cast<int>(a.integer("frame", -1, -1, 1000000000));
-  o.refineIterations = static_cast<int>(a.integer("refine", 0, 0, 100));
-  o.keepLandmarkVertices = a.has("keep-landmark-vertices");
-  const std::string out = a.required("out");
+  add(a, TextOption{"rig", "PATH", "rig folder or rig.json"}, rigPath);
+  add(a, TextOption{"take", "PATH", "marker take (CSV, TRC, Maya ASCII .ma, C3D)"}, takePath);
+  add(a, TextOption{"landmarks", "PATH", "CSV marker,vertex or marker,landmark (landmark: index into --landmark-json)"},
+      landmarks);
+  add(a, TextOption{"landmark-json", "PATH", "ICT-FaceKit vertex_indices.json (its idx_to_landmark_verts)"},
+      landmarkJson);
+  add(a, TextOption{"candidates", "RANGES", "vertices markers may snap to, e.g. 0-6705", "every vertex"}, candidates);
+  add(a,
+      IntOption{"frame", "N", -1, -1, 1000000000, "frame number of the take used (a neutral expression; -1: the first)",
+                "first frame"},
+      o.frame);
+  add(a, IntOption{"refine", "N", 0, 0, 100, "rounds of refitting the similarity on all snapped markers"},
+      o.refineIterations);
+  add(a, FlagOption{"keep-landmark-vertices", "landmark markers take their listed vertex instead of snapping"},
+      o.keepLandmarkVertices);
+  add(a, TextOption{"out", "PATH", "output marker map CSV"}, out);
+  add(a,
+      TextOption{"overlay", "PATH", "PNG: the rig neutral with the aligned markers (dots) and their vertices (rings)"},
+      overlay);
+  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  if (!parseCommandLine(a, args)) return 0;
+  for (const char* name : {"rig", "take", "landmarks", "out"}) require(a, name);
+  const core::Rig rig = core::loadRig(rigPath);
+  const core::Take take = core::loadTake(takePath);
+  std::vector<int> landmarkVertices;
+  if (!landmarkJson.empty()) landmarkVertices = core::readIctLandmarkVertices(landmarkJson);
+  o.landmarks = core::readMapLandmarks(landmarks, landmarkVertices, rig.numVertices());
+  if (!candidates.empty()) o.candidates = core::parseVertexRanges(candidates, rig.numVertices());
   const core::MapFitResult r = core::fitMarkerMap(take, rig, o);
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "made by blendmap fit-map: %zu landmarks, scale %.6g, landmark RMS %.4g rig units, refine %d",
                 o.landmarks.size(), r.scale, r.landmarkRms, o.refineIterations);
   core::saveMarkerMap(r.map, out, buf);
-  if (a.has("overlay")) {
+  if (!overlay.empty()) {
     FaceView view;
     view.width = 620, view.height = 720;
     view.lastVertex =
@@ -74,9 +85,9 @@ int runFitMap(int argc, char** argv) {
     both.paste(front, 0, 24);
     both.paste(side, front.width(), 24);
     both.text(6, 6, "red: aligned markers  blue rings: snapped vertices  green: landmark vertices", {0, 0, 0});
-    both.writePng(a.str("overlay"));
+    both.writePng(overlay);
   }
-  if (!a.has("quiet")) {
+  if (!quiet) {
     std::printf("blendmap fit-map: %d markers, %zu landmarks, scale %.5g, landmark RMS %.4g rig units\n",
                 take.numMarkers(), o.landmarks.size(), r.scale, r.landmarkRms);
     double worst = 0;

@@ -1,7 +1,9 @@
+#include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/options/command_line.h"
+#include "app/options/option_spec.h"
 #include "core/formats/livelink.h"
 #include "core/formats/pc2.h"
 #include "core/formats/rig_io.h"
@@ -13,48 +15,51 @@
 
 namespace blendmap::app {
 
-int runSynth(int argc, char** argv) {
-  Args a(
-      "synth",
-      "blendmap synth --rig <rig> --curves <livelink.csv> --out <dir> [--markers N | --dense] [--noise S]\n"
-      "                      [--head-motion] [--occlusion P] [--unit-scale U] [--seed K]",
+int runSynth(const std::vector<std::string>& args) {
+  using namespace options;
+  CLI::App a(
       "Drives a rig with a Live Link Face CSV and observes it through virtual markers: writes markers.csv, map.csv,\n"
-      "truth.pc2 and truth_curves.csv, a take with ground truth for `blendmap retarget --truth`.");
-  a.option("rig", "PATH", "rig folder or rig.json")
-      .option("curves", "PATH", "Live Link Face CSV (ARKit curves)")
-      .option("out", "DIR", "output folder")
-      .option("markers", "N", "number of markers, farthest-point sampled over moving vertices", "100")
-      .option("candidates", "RANGES", "vertices markers may use, e.g. 0-9408", "moving vertices of the main surface")
-      .option("dense", "", "every candidate vertex is a marker, named v<index> (a take for `retarget --dense`)")
-      .option("noise", "S", "Gaussian noise per coordinate, rig units", "0")
-      .option("head-motion", "", "add smooth rigid head motion")
-      .option("occlusion", "P", "probability that a sample is missing", "0")
-      .option("unit-scale", "U", "scale of the take's units relative to the rig's (10: cm rig, mm take)", "1")
-      .option("no-offset", "", "keep the take where the rig is (default: offset it)")
-      .option("lead-in", "N", "neutral frames before the performance", "30")
-      .option("seed", "K", "random seed", "1")
-      .option("fps", "F", "frame rate of the resampled curves and the take", "60")
-      .option("quiet", "", "print nothing but errors");
-  if (!a.parse(argc, argv, 2)) {
-    std::cout << a.help();
-    return 0;
-  }
-  const std::string rigPath = a.required("rig"), curvesPath = a.required("curves"), out = a.required("out");
+      "truth.pc2 and truth_curves.csv, a take with ground truth for `blendmap retarget --truth`.",
+      "blendmap synth");
+  setSynopsis(a,
+              "blendmap synth --rig <rig> --curves <livelink.csv> --out <dir> [--markers N | --dense] [--noise S]\n"
+              "                      [--head-motion] [--occlusion P] [--unit-scale U] [--seed K]");
+  std::string rigPath, curvesPath, out, candidates;
+  bool dense = false, noOffset = false, quiet = false;
+  long long seed = 0;
   core::SynthOptions o;
-  o.markers = static_cast<int>(a.integer("markers", 100, 3, 1000000));
-  o.noise = a.number("noise", 0.0, 0.0, 1e6);
-  o.headMotion = a.has("head-motion");
-  o.occlusion = a.number("occlusion", 0.0, 0.0, 0.99);
-  o.unitScale = a.number("unit-scale", 1.0, 1e-6, 1e6);
-  o.offset = !a.has("no-offset");
-  o.leadIn = static_cast<int>(a.integer("lead-in", 30, 1, 100000));
-  o.seed = static_cast<uint64_t>(a.integer("seed", 1, 0, 1L << 62));
-  o.fps = a.number("fps", 60.0, 1.0, 10000.0);
+  add(a, TextOption{"rig", "PATH", "rig folder or rig.json"}, rigPath);
+  add(a, TextOption{"curves", "PATH", "Live Link Face CSV (ARKit curves)"}, curvesPath);
+  add(a, TextOption{"out", "DIR", "output folder"}, out);
+  add(a, IntOption{"markers", "N", 100, 3, 1000000, "number of markers, farthest-point sampled over moving vertices"},
+      o.markers);
+  add(a,
+      TextOption{"candidates", "RANGES", "vertices markers may use, e.g. 0-9408",
+                 "moving vertices of the main surface"},
+      candidates);
+  add(a, FlagOption{"dense", "every candidate vertex is a marker, named v<index> (a take for `retarget --dense`)"},
+      dense);
+  add(a, RealOption{"noise", "S", 0.0, 0.0, 1e6, "Gaussian noise per coordinate, rig units"}, o.noise);
+  add(a, FlagOption{"head-motion", "add smooth rigid head motion"}, o.headMotion);
+  add(a, RealOption{"occlusion", "P", 0.0, 0.0, 0.99, "probability that a sample is missing"}, o.occlusion);
+  add(a,
+      RealOption{"unit-scale", "U", 1.0, 1e-6, 1e6,
+                 "scale of the take's units relative to the rig's (10: cm rig, mm take)"},
+      o.unitScale);
+  add(a, FlagOption{"no-offset", "keep the take where the rig is (default: offset it)"}, noOffset);
+  add(a, IntOption{"lead-in", "N", 30, 1, 100000, "neutral frames before the performance"}, o.leadIn);
+  add(a, IntOption{"seed", "K", 1, 0, 1LL << 62, "random seed"}, seed);
+  add(a, RealOption{"fps", "F", 60.0, 1.0, 10000.0, "frame rate of the resampled curves and the take"}, o.fps);
+  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  if (!parseCommandLine(a, args)) return 0;
+  for (const char* name : {"rig", "curves", "out"}) require(a, name);
+  o.offset = !noOffset;
+  o.seed = static_cast<uint64_t>(seed);
   core::OutputStaging stage(out);  // checks the output folder before the slow part
 
   core::Rig rig = core::loadRig(rigPath);
-  if (a.has("candidates")) o.candidates = core::parseVertexRanges(a.str("candidates"), rig.numVertices());
-  if (a.has("dense")) {
+  if (!candidates.empty()) o.candidates = core::parseVertexRanges(candidates, rig.numVertices());
+  if (dense) {
     o.markerVertices = o.candidates.empty() ? core::defaultMarkerCandidates(rig) : o.candidates;
     o.nameByVertex = true;
   }
@@ -76,7 +81,7 @@ int runSynth(int argc, char** argv) {
     for (const auto& m : r.truth) w.write(m);
   });
   stage.commit();
-  if (!a.has("quiet")) {
+  if (!quiet) {
     std::cout << "blendmap synth: " << r.take.numFrames() << " frames (" << o.leadIn << " neutral lead-in + "
               << ll.values.rows() << " from " << curvesPath << ", " << ll.droppedFrames
               << " dropped frames interpolated), " << r.take.numMarkers() << " markers\n";

@@ -1,13 +1,17 @@
 #pragma once
-// The `blendmap` subcommands. Each returns the process exit code; errors are thrown as core::Error and reported by
-// main() as "blendmap: <message>" with exit code 1 (2 for usage errors).
+// The `blendmap` subcommands. Each takes the arguments after the command's name and returns the process exit code;
+// a bad command line throws options::UsageError (exit code 2), other errors core::Error (exit code 1), reported by
+// main() as "blendmap: <message>".
+
+#include <string>
+#include <vector>
 
 namespace blendmap::app {
 
-int runRetarget(int argc, char** argv);
-int runSynth(int argc, char** argv);
-int runDemo(int argc, char** argv);
-int runEval(int argc, char** argv);
-int runFitMap(int argc, char** argv);
+int runRetarget(const std::vector<std::string>& args);
+int runSynth(const std::vector<std::string>& args);
+int runDemo(const std::vector<std::string>& args);
+int runEval(const std::vector<std::string>& args);
+int runFitMap(const std::vector<std::string>& args);
 
 }  // namespace blendmap::app

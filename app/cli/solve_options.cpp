@@ -1,115 +1,133 @@
 #include "app/cli/solve_options.h"
 
-#include "core/util/error.h"
-#include "core/util/text_file.h"
+#include <CLI/CLI.hpp>
+
+#include "app/options/command_line.h"
+#include "app/options/preset.h"
 
 namespace blendmap::app {
 
-void declareSolveOptions(Args& a) {
-  a.option("preset", "PATH", "JSON file of option values (e.g. assets/presets/paper.json); flags given win")
-      .option("solver", "bp|independent|global|sets",
-              "bp: the paper's BP; independent: Pighin & Lewis baseline; global: bounded least squares, all poses;\n"
-              "                            sets: BP over pruned lists of --set-size poses per feature (a variant)",
-              "bp")
-      .option("ks", "X", "spatial smoothness weight k_s (normalised cost units)", "0.1")
-      .option("kt", "Y", "temporal smoothness weight k_t", "0.1")
-      .option("global-kt", "L", "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)", "0")
-      .option("set-size", "K", "sets: poses per pose set (2..6)", "3")
-      .option("set-candidates", "C", "sets: poses kept per feature by the ranking fit (candidates: their K-subsets)",
-              "8")
-      .option("refit", "", "re-solve the chosen sets' weights jointly so the blended mesh fits the markers (box)")
-      .option("refit-mu", "M", "refit: pull towards the per-patch weights (normalised units)", "0.01")
-      .option("refit-smooth", "S", "refit: neighbours sharing a pose agree on its weight (normalised units)", "0")
-      .option("refit-kt", "W", "refit: pull towards the previous frame's weights of kept poses (normalised units)", "0")
-      .option("max-sweeps", "N", "cap on BP forward+backward sweeps per frame", "6")
-      .option("tolerance", "T", "BP stops when no message changes by more than T", "1e-4")
-      .option("damping", "D", "BP message damping in [0, 1)", "0")
-      .option("cold-start", "", "start every frame's BP from zero messages (default: warm start)")
-      .option("weights", "simplex|box", "pose weights: convex with the neutral (paper) or each in [0, 1]", "simplex")
-      .option("raw-costs", "", "do not normalise costs by |patch| * sigma^2")
-      .option("graph", "geodesic|knn|mesh", "feature graph: geodesic Voronoi, k nearest, or mesh edges", "geodesic")
-      .option("k", "N", "neighbours per feature for --graph knn", "6")
-      .option("dense", "", "dense mode: every take marker is a vertex v<i>; mesh-edge graph; own-vertex blending")
-      .option("blend", "partition|per-pose",
-              "partition: method.md's blend; per-pose: each pose averaged over the "
-              "features whose set holds it",
-              "partition")
-      .option("consensus", "", "vertices on mesh parts without markers (teeth, eyes) take per-pose consensus weights")
-      .option("blend-radius", "R", "blending Gaussian sigma, in units of the median marker spacing", "1")
-      .option("neutral-frame", "N", "frame number of the neutral frame used for alignment", "first frame")
-      .option("stable", "M1,M2,...", "markers used to remove head motion", "the markers poses move least")
-      .option("no-stabilize", "", "do not remove head motion")
-      .option("compensate", "R",
-              "expression-compensated stabilisation: R rounds of a global expression fit and a rigid refit on all "
-              "markers after the stable-marker fit (0: stable markers only, method.md)",
-              "0")
-      .option("displacement", "rig|take",
-              "targets relative to the rig neutral (method.md) or to the take's neutral frame", "rig")
-      .option("holdout", "K", "hide every K-th marker from the solve and report held-out marker RMS", "off")
-      .option("threads", "N", "threads for unary costs, and for BP on dense graphs", "all cores")
-      .option("fps", "F", "frame rate when the take does not say", "60");
+namespace {
+
+using namespace options;
+
+const TextOption kPreset{"preset", "PATH",
+                         "JSON file of option values (e.g. assets/presets/paper.json); options given here win"};
+constexpr RealOption kGlobalKt{
+    "global-kt", "L", 0.0, 0.0, 1e6, "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)"};
+constexpr IntOption kSetSize{"set-size", "K", 3, 2, 6, "sets: poses per pose set"};
+constexpr IntOption kSetCandidates{
+    "set-candidates", "C", 8, 2, 64, "sets: poses kept per feature by the ranking fit (candidates: their K-subsets)"};
+constexpr FlagOption kRefit{"refit", "re-solve the chosen sets' weights jointly so the blended mesh fits the markers"};
+constexpr RealOption kRefitMu{"refit-mu", "M", 0.01,
+                              0.0,        1e6, "refit: pull towards the per-patch weights (normalised units)"};
+constexpr RealOption kRefitSmooth{
+    "refit-smooth", "S", 0.0, 0.0, 1e6, "refit: neighbours sharing a pose agree on its weight (normalised units)"};
+constexpr RealOption kRefitKt{
+    "refit-kt", "W", 0.0,
+    0.0,        1e6, "refit: pull towards the previous frame's weights of kept poses (normalised units)"};
+constexpr RealOption kTolerance{"tolerance", "T", 1e-4, 0.0, 1e6, "BP stops when no message changes by more than T"};
+constexpr FlagOption kColdStart{"cold-start", "start every frame's BP from zero messages (default: warm start)"};
+const ChoiceOption kWeights{
+    "weights", "simplex", {"simplex", "box"}, "pose weights: convex with the neutral (paper) or each in [0, 1]"};
+constexpr FlagOption kRawCosts{"raw-costs", "do not normalise costs by |patch| * sigma^2"};
+const ChoiceOption kGraph{"graph",
+                          "",
+                          {"geodesic", "knn", "mesh"},
+                          "feature graph: geodesic Voronoi, k nearest, or mesh edges",
+                          "geodesic; mesh with --dense",
+                          {"voronoi"}};
+constexpr IntOption kK{"k", "N", 6, 1, 64, "neighbours per feature for --graph knn"};
+constexpr FlagOption kDense{"dense",
+                            "dense mode: every take marker is a vertex v<i>; mesh-edge graph; own-vertex blending"};
+const ChoiceOption kBlend{"blend",
+                          "partition",
+                          {"partition", "per-pose"},
+                          "partition: method.md's blend; per-pose: each pose averaged over the features whose set "
+                          "holds it"};
+constexpr FlagOption kConsensus{"consensus",
+                                "vertices on mesh parts without markers (teeth, eyes) take per-pose consensus weights"};
+constexpr RealOption kBlendRadius{
+    "blend-radius", "R", 1.0, 1e-3, 1e3, "blending Gaussian sigma, in units of the median marker spacing"};
+constexpr FlagOption kNoStabilize{"no-stabilize", "do not remove head motion"};
+constexpr IntOption kCompensate{"compensate",
+                                "R",
+                                0,
+                                0,
+                                20,
+                                "expression-compensated stabilisation: R rounds of a global expression fit and a "
+                                "rigid refit on all markers after the stable-marker fit (0: stable markers only, "
+                                "method.md)"};
+constexpr IntOption kHoldout{
+    "holdout", "K",    0,
+    0,         100000, "hide every K-th marker from the solve and report held-out marker RMS (0: off; K >= 2)",
+    "off"};
+constexpr IntOption kThreads{
+    "threads", "N", 0, 0, 256, "threads for unary costs, and for BP on dense graphs (0: all cores)", "all cores"};
+
+}  // namespace
+
+void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
+  add(app, kPreset, v.preset);
+  declare(app, v.solve);
+  add(app, kGlobalKt, v.globalKt);
+  add(app, kSetSize, v.setSize);
+  add(app, kSetCandidates, v.setCandidates);
+  add(app, kRefit, v.refit);
+  add(app, kRefitMu, v.refitMu);
+  add(app, kRefitSmooth, v.refitSmooth);
+  add(app, kRefitKt, v.refitKt);
+  add(app, kTolerance, v.tolerance);
+  add(app, kColdStart, v.coldStart);
+  v.weightsOption = add(app, kWeights, v.weights);
+  add(app, kRawCosts, v.rawCosts);
+  add(app, kGraph, v.graph);
+  add(app, kK, v.k);
+  add(app, kDense, v.dense);
+  add(app, kBlend, v.blend);
+  add(app, kConsensus, v.consensus);
+  add(app, kBlendRadius, v.blendRadius);
+  declare(app, v.take);
+  add(app, kNoStabilize, v.noStabilize);
+  add(app, kCompensate, v.compensate);
+  add(app, kHoldout, v.holdout);
+  add(app, kThreads, v.threads);
 }
 
-void readSolveOptions(Args& a, core::RetargetJob& job) {
-  using core::Error;
-  if (a.has("preset")) a.applyPreset(a.str("preset"));
-  job.params.solver = core::parseSolverKind(a.str("solver", "bp"));
-  job.params.ks = a.number("ks", 0.1, 0.0, 1e6);
-  job.params.kt = a.number("kt", 0.1, 0.0, 1e6);
-  job.params.global.temporal = a.number("global-kt", 0.0, 0.0, 1e6);
-  job.params.bp.maxSweeps = static_cast<int>(a.integer("max-sweeps", 6, 1, 10000));
-  job.params.bp.tolerance = a.number("tolerance", 1e-4, 0.0, 1e6);
-  job.params.bp.damping = a.number("damping", 0.0, 0.0, 0.999);
-  job.params.bp.warmStart = !a.has("cold-start");
-  job.params.sets.setSize = static_cast<int>(a.integer("set-size", 3, 2, 6));
-  job.params.sets.candidatePoses = static_cast<int>(a.integer("set-candidates", 8, 2, 64));
-  job.params.refit.enabled = a.has("refit");
-  job.params.refit.regularisation = a.number("refit-mu", 0.01, 0.0, 1e6);
-  job.params.refit.smoothness = a.number("refit-smooth", 0.0, 0.0, 1e6);
-  job.params.refit.temporal = a.number("refit-kt", 0.0, 0.0, 1e6);
-  if (a.has("weights")) {
-    const std::string sw = a.str("weights");
-    job.params.sets.domain = sw == "simplex" ? core::WeightDomain::Simplex : core::WeightDomain::Box;
-  }
-  const std::string w = a.str("weights", "simplex");
-  if (w == "simplex")
-    job.setup.cost.domain = core::WeightDomain::Simplex;
-  else if (w == "box")
-    job.setup.cost.domain = core::WeightDomain::Box;
-  else
-    throw Error("--weights must be simplex or box (got '" + w + "')");
-  job.setup.cost.normalise = !a.has("raw-costs");
-  job.setup.graph.kind = core::parseGraphKind(a.str("graph", a.has("dense") ? "mesh" : "geodesic"));
-  job.setup.graph.k = static_cast<int>(a.integer("k", 6, 1, 64));
-  job.setup.blend.ownVertex = a.has("dense");
-  const std::string bm = a.str("blend", "partition");
-  if (bm == "partition")
-    job.setup.poseBlend.mode = core::SetBlendMode::Partition;
-  else if (bm == "per-pose")
-    job.setup.poseBlend.mode = core::SetBlendMode::PerPose;
-  else
-    throw Error("--blend must be partition or per-pose (got '" + bm + "')");
-  job.setup.poseBlend.consensusOffSurface = a.has("consensus");
-  job.setup.blend.radius = a.number("blend-radius", 1.0, 1e-3, 1e3);
-  job.setup.alignment.neutralFrame = static_cast<int>(a.integer("neutral-frame", -1, -1, 1000000000));
-  if (a.has("stable")) {
-    for (const auto& s : core::splitFields(a.str("stable"), ','))
-      if (!s.empty()) job.setup.alignment.stableMarkers.push_back(s);
-  }
-  job.setup.alignment.stabilize = !a.has("no-stabilize");
-  job.setup.alignment.expressionRounds = static_cast<int>(a.integer("compensate", 0, 0, 20));
-  const std::string d = a.str("displacement", "rig");
-  if (d == "rig")
-    job.setup.alignment.reference = core::DisplacementReference::RigNeutral;
-  else if (d == "take")
-    job.setup.alignment.reference = core::DisplacementReference::NeutralFrame;
-  else
-    throw Error("--displacement must be rig or take (got '" + d + "')");
-  job.holdout = static_cast<int>(a.integer("holdout", 0, 0, 100000));
-  if (job.holdout == 1) throw Error("--holdout 1 would hide every marker; use K >= 2 (5 hides every fifth)");
-  job.setup.threads = static_cast<int>(a.integer("threads", 0, 0, 256));
+void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJob& job) {
+  if (!v.preset.empty()) applyPreset(app, v.preset);
+  if (v.holdout == 1)
+    throw UsageError(app.get_name() + ": --holdout 1 would hide every marker; use K >= 2 (5 hides every fifth)");
+  v.solve.applyTo(job.params);
+  job.params.global.temporal = v.globalKt;
+  job.params.bp.tolerance = v.tolerance;
+  job.params.bp.warmStart = !v.coldStart;
+  job.params.sets.setSize = v.setSize;
+  job.params.sets.candidatePoses = v.setCandidates;
+  job.params.refit.enabled = v.refit;
+  job.params.refit.regularisation = v.refitMu;
+  job.params.refit.smoothness = v.refitSmooth;
+  job.params.refit.temporal = v.refitKt;
+  const core::WeightDomain domain = v.weights == "simplex" ? core::WeightDomain::Simplex : core::WeightDomain::Box;
+  job.setup.cost.domain = domain;
+  if (v.weightsOption->count() > 0) job.params.sets.domain = domain;  // else the pose-set solver's own default
+  job.setup.cost.normalise = !v.rawCosts;
+  job.setup.graph.kind = core::parseGraphKind(!v.graph.empty() ? v.graph : v.dense ? "mesh" : "geodesic");
+  job.setup.graph.k = v.k;
+  job.setup.blend.ownVertex = v.dense;
+  job.setup.poseBlend.mode = v.blend == "per-pose" ? core::SetBlendMode::PerPose : core::SetBlendMode::Partition;
+  job.setup.poseBlend.consensusOffSurface = v.consensus;
+  job.setup.blend.radius = v.blendRadius;
+  job.setup.alignment.neutralFrame = v.take.neutralFrame;
+  job.setup.alignment.stableMarkers = v.take.stableMarkers();
+  job.setup.alignment.stabilize = !v.noStabilize;
+  job.setup.alignment.expressionRounds = v.compensate;
+  job.setup.alignment.reference =
+      v.take.takeDisplacement() ? core::DisplacementReference::NeutralFrame : core::DisplacementReference::RigNeutral;
+  job.holdout = v.holdout;
+  job.setup.threads = v.threads;
   job.params.bp.threads = job.setup.threads;  // 0: all cores on large (dense) graphs, one thread otherwise
-  job.fps = a.number("fps", 60.0, 1e-3, 1e5);
+  job.fps = v.take.fps;
 }
 
 }  // namespace blendmap::app

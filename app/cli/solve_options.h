@@ -1,14 +1,35 @@
 #pragma once
-// The solver, cost, graph, blending and alignment options shared by `retarget` and `demo`, declared once.
+// The solver, cost, graph, blending and alignment options of `retarget`, `demo` and eval's variants. Those the
+// studio takes too (solver, k_s, k_t, sweeps, damping, displacement, stable markers, neutral frame, fps) are
+// declared in app/options/solve_options.h; the rest here, once, with the same spec types.
 
-#include "app/cli/args.h"
+#include <string>
+
+#include "app/options/solve_options.h"
 #include "core/pipeline/pipeline.h"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace blendmap::app {
 
-/// Declares --solver, --ks, --kt, --max-sweeps, ... on `args`.
-void declareSolveOptions(Args& args);
-/// Applies --preset (if given) and reads the options into the job's setup and params (validating ranges).
-void readSolveOptions(Args& args, core::RetargetJob& job);
+/// Every solve option as parsed (before --preset fills what the command line left out).
+struct SolveOptionValues {
+  std::string preset;
+  options::SolveParamOptions solve;
+  options::TakeOptions take;
+  double globalKt = 0, tolerance = 0, refitMu = 0, refitSmooth = 0, refitKt = 0, blendRadius = 0;
+  int setSize = 0, setCandidates = 0, k = 0, compensate = 0, holdout = 0, threads = 0;
+  bool refit = false, coldStart = false, rawCosts = false, dense = false, consensus = false, noStabilize = false;
+  std::string weights, graph, blend;
+  CLI::Option* weightsOption = nullptr;  ///< --weights given (it then also sets the pose-set solver's domain)
+};
+
+/// Declares --preset, --solver, --ks, --kt, --max-sweeps, ... on `app`, bound to `values`.
+void declareSolveOptions(CLI::App& app, SolveOptionValues& values);
+/// Applies --preset (if given) and writes the options into the job's setup, params, holdout and fps.
+void readSolveOptions(CLI::App& app, const SolveOptionValues& values, core::RetargetJob& job);
 
 }  // namespace blendmap::app

@@ -1,11 +1,12 @@
 #include "app/eval/eval_runner.h"
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
-#include "app/cli/args.h"
 #include "app/cli/solve_options.h"
+#include "app/options/command_line.h"
 #include "core/pipeline/evaluation.h"
 #include "core/util/error.h"
 
@@ -13,15 +14,14 @@ namespace blendmap::app {
 
 core::RetargetJob parseVariantOptions(const std::string& options) {
   std::istringstream in(options);
-  std::vector<std::string> words{"blendmap", "retarget"};
+  std::vector<std::string> words;
   for (std::string w; in >> w;) words.push_back(w);
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  Args a("retarget", "variant options", "");
-  declareSolveOptions(a);
-  a.parse(static_cast<int>(argv.size()), argv.data(), 2);
+  CLI::App a("variant options", "blendmap retarget");
+  SolveOptionValues values;
+  declareSolveOptions(a, values);
+  options::parseCommandLine(a, words);
   core::RetargetJob job;
-  readSolveOptions(a, job);
+  readSolveOptions(a, values, job);
   return job;
 }
 

@@ -24,4 +24,4 @@ target_include_directories(blendmap_studio_logic PUBLIC ${BLENDMAP_ROOT})
 target_link_libraries(blendmap_studio_logic PUBLIC blendmap::ui blendmap::render blendmap::core blendmap::palette)
 
 add_executable(blendmap-studio ${STUDIO_WINDOW_SOURCES})
-target_link_libraries(blendmap-studio PRIVATE blendmap::studio_logic glfw OpenGL::GL ${CMAKE_DL_LIBS})
+target_link_libraries(blendmap-studio PRIVATE blendmap::studio_logic blendmap::options glfw OpenGL::GL ${CMAKE_DL_LIBS})

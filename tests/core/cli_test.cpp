@@ -310,3 +310,129 @@ TEST(Cli, HelpListsCommandsAndOptions) {
   r = runCli("frobnicate");
   EXPECT_NE(r.exitCode, 0);
 }
+
+// Numbers are decimal and finite: strtod (behind the old parser and CLI11's own conversion) reads 0x10 as 16, takes
+// inf and nan, and a later check saw only the number. Each is now refused where it is read, naming the option and
+// the range, with exit code 2 (a bad command line).
+TEST_F(CliTest, NumbersAreDecimalFiniteAndInRange) {
+  for (const std::string v :
+       {"0x10", "0X1p3", "inf", "-inf", "nan", "infinity", "3abc", "1e999", " 1", "1 ", "1e", ".", "", "1,5", "--"}) {
+    auto r = runCli(retarget("--ks '" + v + "' --out '" + dir.str("out") + "'"));
+    EXPECT_EQ(r.exitCode, 2) << v << "\n" << r.output;
+    EXPECT_NE(r.output.find("--ks must be a number in [0, 1000000] (got '" + v + "')"), std::string::npos) << v << "\n"
+                                                                                                           << r.output;
+  }
+  // Integer options take no fraction, exponent or hex, and nothing beyond int (here beyond their own range).
+  for (const std::string v : {"0x10", "6.0", "1e3", "6e0", "2147483648", "99999999999999999999", "-0", "+"}) {
+    auto r = runCli(retarget("--max-sweeps '" + v + "' --out '" + dir.str("out") + "'"));
+    EXPECT_EQ(r.exitCode, 2) << v << "\n" << r.output;
+    EXPECT_NE(r.output.find("--max-sweeps must be an integer in [1, 10000] (got '" + v + "')"), std::string::npos)
+        << v << "\n"
+        << r.output;
+  }
+  auto r = runCli(retarget("--neutral-frame 4294967296 --out '" + dir.str("out") + "'"));
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--neutral-frame must be an integer in [-1, 1000000000] (got '4294967296')"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir.str("out")));
+
+  // What a person writes for a number still reads as that number, up to the ends of the ranges: the report says
+  // which values the solve used.
+  const std::string out = dir.str("accepted");
+  r = runCli(retarget("--ks 1e-1 --kt +.25 --max-sweeps 007 --damping 0.999 --tolerance 1E-5 --out '" + out + "'"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto report = blendmap::core::Json::parseFile(out + "/report.json");
+  EXPECT_EQ(report.find("ks")->asNumber(), 0.1);
+  EXPECT_EQ(report.find("kt")->asNumber(), 0.25);
+  EXPECT_EQ(report.find("bp")->find("max_sweeps")->asNumber(), 7);
+  EXPECT_EQ(report.find("bp")->find("damping")->asNumber(), 0.999);
+  EXPECT_EQ(report.find("bp")->find("tolerance")->asNumber(), 1e-5);
+}
+
+// A preset's bad value is the preset's fault: the message names the file, the key and what the option accepts, and
+// the exit code is that of a bad input file (1), not of a bad command line (2).
+TEST_F(CliTest, PresetErrorsNameTheFileTheKeyAndTheRange) {
+  struct Case {
+    std::string json, needle;
+  };
+  const Case cases[] = {
+      {R"({"damping": 5})", R"("damping" must be a number in [0, 0.999] (got '5'))"},
+      {R"({"max-sweeps": 6.5})", R"("max-sweeps" must be an integer in [1, 10000] (got '6.5'))"},
+      {R"({"ks": "0x10"})", R"("ks" must be a number in [0, 1000000] (got '0x10'))"},
+      {R"({"solver": "magic"})", R"("solver" must be one of bp, independent, global, sets (got 'magic'))"},
+      {R"({"ks": true})", R"("ks" must be a number or a string)"},
+      {R"({"frobnicate": 1})", R"("frobnicate" is not an option of blendmap retarget)"},
+      {R"({"preset": "other.json"})", R"("preset" is not an option)"},
+      {R"([1, 2])", "a preset is a JSON object"},
+  };
+  for (const auto& c : cases) {
+    const std::string preset = dir.write("bad-preset.json", c.json);
+    const std::string out = dir.str("out-fail");
+    auto r = runCli(retarget("--preset '" + preset + "' --out '" + out + "'"));
+    EXPECT_EQ(r.exitCode, 1) << c.json << "\n" << r.output;
+    EXPECT_NE(r.output.find(preset + ": " + c.needle), std::string::npos) << c.json << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  expectFailure(retarget("--preset '" + dir.str("no-preset.json") + "'"), "no-preset.json");
+
+  // Options given on the command line win over the preset; the rest come from it.
+  const std::string preset = dir.write("good.json", R"({"description": "x", "ks": 0.3, "kt": 0.4, "damping": 0.5,
+                                                        "cold-start": true, "max-sweeps": 9})");
+  const std::string out = dir.str("out");
+  auto r = runCli(retarget("--preset '" + preset + "' --ks 0.2 --out '" + out + "'"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto report = blendmap::core::Json::parseFile(out + "/report.json");
+  EXPECT_EQ(report.find("ks")->asNumber(), 0.2);
+  EXPECT_EQ(report.find("kt")->asNumber(), 0.4);
+  EXPECT_EQ(report.find("bp")->find("damping")->asNumber(), 0.5);
+  EXPECT_EQ(report.find("bp")->find("max_sweeps")->asNumber(), 9);
+
+  // The presets the project ships all apply.
+  for (const auto& e : fs::directory_iterator(fs::path(blendmap::test::sourceDir()) / "assets" / "presets")) {
+    auto rr = runCli(retarget("--preset '" + e.path().string() + "' --quiet --out '" + dir.str("out-shipped") + "'"));
+    EXPECT_EQ(rr.exitCode, 0) << e.path() << "\n" << rr.output;
+  }
+}
+
+// The options blendmap-studio shares with `blendmap retarget` are declared once (app/options/solve_options.h), so
+// both programs refuse the same values with the same words (before, --damping stopped at 0.999 in one and at 0.99 in
+// the other) and accept the same values up to the ends of the ranges.
+TEST_F(CliTest, SharedOptionLimitsAreEnforcedAlikeByBlendmapAndTheStudio) {
+  if (!blendmap::test::haveStudio()) GTEST_SKIP() << "blendmap-studio is not built (BLENDMAP_BUILD_STUDIO=OFF)";
+  auto message = [](const std::string& output, const std::string& program) {
+    const size_t at = output.find(program + ": ");
+    return at == std::string::npos
+               ? "(no '" + program + ": ' in: " + output + ")"
+               : output.substr(at + program.size() + 2, output.find('\n', at) - at - program.size() - 2);
+  };
+  for (const std::string bad : {"--damping 0.9995", "--damping 0.99999", "--damping 1", "--ks -1", "--kt 0x10",
+                                "--ks inf", "--max-sweeps 0", "--max-sweeps 1e3", "--solver magic",
+                                "--displacement sideways", "--neutral-frame -2", "--fps 0", "--fps nan"}) {
+    const auto cli = runCli(retarget(bad + " --out '" + dir.str("out") + "'"));
+    const auto studio = blendmap::test::runStudioWithoutDisplay(bad);
+    EXPECT_EQ(cli.exitCode, 2) << bad << "\n" << cli.output;
+    EXPECT_EQ(studio.exitCode, 2) << bad << "\n" << studio.output;
+    const std::string option = bad.substr(0, bad.find(' '));
+    EXPECT_EQ(message(cli.output, "blendmap retarget").rfind(option + " must be ", 0), 0u) << cli.output;
+    EXPECT_EQ(message(cli.output, "blendmap retarget"), message(studio.output, "blendmap-studio")) << bad;
+  }
+  // The ends of the ranges are accepted by both: the CLI solves, the studio gets past its arguments to the display
+  // (exit code 3 without one).
+  const std::string edges = "--damping 0.999 --ks 1000000 --kt 0 --max-sweeps 10000 --neutral-frame -1 --fps 100000";
+  const auto cli = runCli(retarget(edges + " --quiet --out '" + dir.str("out-edges") + "'"));
+  EXPECT_EQ(cli.exitCode, 0) << cli.output;
+  const auto studio = blendmap::test::runStudioWithoutDisplay(edges);
+  EXPECT_EQ(studio.exitCode, 3) << studio.output;
+  EXPECT_NE(studio.output.find("no display"), std::string::npos) << studio.output;
+  // And both print the same help line for a shared option.
+  auto helpLine = [](const std::string& help, const std::string& option) {
+    const size_t at = help.find("  " + option + " ");
+    return at == std::string::npos ? std::string("(missing)") : help.substr(at, help.find('\n', at) - at);
+  };
+  const auto cliHelp = runCli("retarget --help"), studioHelp = blendmap::test::runStudioWithoutDisplay("--help");
+  for (const char* option : {"--damping", "--ks", "--kt", "--max-sweeps", "--neutral-frame", "--fps"}) {
+    EXPECT_EQ(helpLine(cliHelp.output, option), helpLine(studioHelp.output, option)) << option;
+    EXPECT_NE(helpLine(cliHelp.output, option), "(missing)") << option;
+  }
+}

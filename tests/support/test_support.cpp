@@ -53,6 +53,15 @@ CommandResult synthWorkedExample(const std::string& data, const std::string& out
                 "--seed 1 --quiet");
 }
 
+bool haveStudio() {
+  return std::string(BLENDMAP_STUDIO_BIN).size() > 0;
+}
+
+CommandResult runStudioWithoutDisplay(const std::string& args) {
+  if (!haveStudio()) return {-1, "blendmap-studio is not built (BLENDMAP_BUILD_STUDIO=OFF)"};
+  return runCommand(std::string("env -u DISPLAY -u WAYLAND_DISPLAY '") + BLENDMAP_STUDIO_BIN + "' " + args);
+}
+
 std::string sharedDataDir() {
   // ../shared/data beside the project's root, unless BLENDMAP_SHARED_DATA points elsewhere (a clone in another
   // place can still run the real-data tests).

@@ -32,6 +32,11 @@ struct CommandResult {
 
 /// Runs the built `blendmap` CLI with the given argument string (shell-quoted by the caller).
 CommandResult runCli(const std::string& args);
+/// Runs the built `blendmap-studio` without a display (so it never opens a window: arguments it accepts end in exit
+/// code 3, "no display"); exitCode -1 with an explanation when the studio is not built (BLENDMAP_BUILD_STUDIO off).
+CommandResult runStudioWithoutDisplay(const std::string& args);
+/// Whether runStudioWithoutDisplay has a studio to run.
+bool haveStudio();
 /// Runs any shell command, capturing stdout+stderr.
 CommandResult runCommand(const std::string& command);
 

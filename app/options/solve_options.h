@@ -1,0 +1,58 @@
+#pragma once
+// The options `blendmap retarget` / `demo` / `eval` and `blendmap-studio` share, declared once: their names,
+// defaults, accepted ranges and help text. Neither program declares any of these itself, so a limit cannot differ
+// between them (before, --damping stopped at 0.999 in one and 0.99 in the other).
+
+#include <string>
+#include <vector>
+
+#include "app/options/option_spec.h"
+#include "core/retarget/retargeter.h"
+
+namespace blendmap::app::options {
+
+// The solve parameters (core::SolveParams).
+extern const ChoiceOption kSolver;
+inline constexpr RealOption kKs{"ks", "X", 0.1, 0.0, 1e6, "spatial smoothness weight k_s (normalised cost units)"};
+inline constexpr RealOption kKt{"kt", "Y", 0.1, 0.0, 1e6, "temporal smoothness weight k_t (normalised cost units)"};
+inline constexpr IntOption kMaxSweeps{"max-sweeps", "N", 6, 1, 10000, "cap on BP forward+backward sweeps per frame"};
+/// BpOptions::damping needs [0, 1); 0.999 keeps one part in a thousand of each new message, beyond which BP no
+/// longer moves within any sweep cap.
+inline constexpr RealOption kDamping{"damping", "D",   0.0,
+                                     0.0,       0.999, "BP message damping: m = (1 - D) m_new + D m_old"};
+
+// The take's alignment (core::AlignmentOptions) and frame rate.
+extern const ChoiceOption kDisplacement;
+inline constexpr TextOption kStable{"stable", "M1,M2,...", "markers used to remove head motion",
+                                    "the markers poses move least"};
+inline constexpr IntOption kNeutralFrame{"neutral-frame",
+                                         "N",
+                                         -1,
+                                         -1,
+                                         1000000000,
+                                         "take frame number of the neutral frame used for alignment (-1: the first)",
+                                         "first frame"};
+inline constexpr RealOption kFps{"fps", "F", 60.0, 1e-3, 1e5, "frame rate when the take does not say"};
+
+/// --solver, --ks, --kt, --max-sweeps, --damping as parsed.
+struct SolveParamOptions {
+  std::string solver;
+  double ks = 0, kt = 0, damping = 0;
+  int maxSweeps = 0;
+  /// Writes the values into `params` (after parsing and presets; the solver name has been validated).
+  void applyTo(core::SolveParams& params) const;
+};
+void declare(CLI::App& app, SolveParamOptions& values);
+
+/// --displacement, --stable, --neutral-frame, --fps as parsed.
+struct TakeOptions {
+  std::string displacement;  ///< "rig" (method.md) or "take" (the take's own neutral frame; real actors)
+  std::string stable;        ///< comma-separated marker names ("": chosen automatically)
+  int neutralFrame = -1;     ///< take frame number (-1: the first frame)
+  double fps = 0;
+  bool takeDisplacement() const { return displacement == "take"; }
+  std::vector<std::string> stableMarkers() const;
+};
+void declare(CLI::App& app, TakeOptions& values);
+
+}  // namespace blendmap::app::options
