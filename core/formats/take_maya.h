@@ -1,10 +1,8 @@
 #pragma once
 // Reading baked locator animation from Maya ASCII scenes (.ma) as a take.
 //
-// A Maya ASCII file is a MEL script: statements such as `createNode`, `setAttr` and `connectAttr` ended by `;`
-// (a statement may wrap over many lines; strings are double-quoted with backslash escapes). This reader follows the
-// layout Maya writes (Autodesk, "Maya ASCII file format" in the Maya documentation) and uses only what a baked
-// marker take needs; everything else in the scene (meshes, shaders, scripts, cameras, other curve types) is skipped:
+// The scene is read by the Maya ASCII parser (maya_ascii.h); this binding turns its transforms and curves into
+// markers and samples, using only what a baked marker take needs:
 //
 //  - `currentUnit -l <unit> -t <unit>`: the linear unit (positions are returned as written, in that unit; it is
 //    reported in MayaTakeInfo) and the time unit key times are written in: game 15, film 24, pal 25, ntsc 30,
@@ -37,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/maya_ascii.h"
 #include "core/formats/take.h"
 #include "core/formats/take_io.h"
 
@@ -58,10 +57,5 @@ struct MayaTakeInfo {
 Take readTakeMaya(const std::string& path, const TakeLoadOptions& options = {});
 /// Same, also reporting units and the time grid.
 Take readTakeMaya(const std::string& path, const TakeLoadOptions& options, MayaTakeInfo& info);
-
-/// Frames per second of a Maya time unit name (`film`, `ntsc`, `120fps`, `sec`, ...); false when unknown.
-bool mayaTimeUnitFps(const std::string& unit, double& fps);
-/// Metres per Maya linear unit (`mm`, `centimeter`, `in`, ...); false when unknown.
-bool mayaLinearUnitMetres(const std::string& unit, double& metres);
 
 }  // namespace blendmap::core

@@ -1,7 +1,7 @@
-// The C3D take reader and writer. Byte-level fixtures built here by hand, byte by byte, with the decoded values
-// worked out by hand in the comments (Intel integer storage with analog samples, DEC/VAX float storage, MIPS
-// big-endian float storage); round trips through our writer for every storage x processor combination with missing
-// samples and analog channels; and the errors for damaged files.
+// The C3D take reader (and the tests' C3D writer, tests/support/c3d_writer.h). Byte-level fixtures built here by hand,
+// byte by byte, with the decoded values worked out by hand in the comments (Intel integer storage with analog samples,
+// DEC/VAX float storage, MIPS big-endian float storage); round trips through our writer for every storage x processor
+// combination with missing samples and analog channels; and the errors for damaged files.
 
 #include <gtest/gtest.h>
 
@@ -19,12 +19,15 @@
 #include "core/formats/take_formats.h"
 #include "core/formats/take_io.h"
 #include "core/util/error.h"
+#include "support/c3d_writer.h"
 #include "support/test_support.h"
 
 namespace blendmap::core {
 namespace {
 
+using test::C3dWriteOptions;
 using test::TempDir;
+using test::writeTakeC3d;
 
 /// Bytes written one by one.
 class Bytes {
