@@ -1,4 +1,5 @@
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -97,7 +98,7 @@ int runEval(const std::vector<std::string>& args) {
   }
   if (!takePath.empty()) takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions));
   if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink, --animface or --take)");
-  std::filesystem::create_directories(outDir);
+  core::prepareOutputFolder(outDir);  // a clear error now (read-only, not a folder), not after the runs
   std::vector<EvalRun> all;
   for (const auto& t : takes) {
     std::vector<EvalRun> runs;
@@ -164,6 +165,8 @@ int runEval(const std::vector<std::string>& args) {
     all.insert(all.end(), runs.begin(), runs.end());
   }
   core::writeFileAtomic(outDir + "/runs.csv", runsCsv(all));
+  if (std::all_of(all.begin(), all.end(), [](const EvalRun& r) { return !r.error.empty(); }))
+    throw core::Error("blendmap eval: every variant failed (the errors are in " + outDir + "/runs.csv)");
   return 0;
 }
 

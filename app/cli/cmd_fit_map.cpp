@@ -13,6 +13,7 @@
 #include "core/formats/rig_io.h"
 #include "core/formats/take_io.h"
 #include "core/synth/synth.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
 namespace blendmap::app {
@@ -56,9 +57,11 @@ int runFitMap(const std::vector<std::string>& args) {
   const core::Rig rig = core::loadRig(rigPath);
   const core::Take take = core::loadTake(takePath);
   std::vector<int> landmarkVertices;
-  if (!landmarkJson.empty()) landmarkVertices = core::readIctLandmarkVertices(landmarkJson);
+  if (!landmarkJson.empty()) landmarkVertices = core::readIctLandmarkVertices(landmarkJson, rig.numVertices());
   o.landmarks = core::readMapLandmarks(landmarks, landmarkVertices, rig.numVertices());
   if (!candidates.empty()) o.candidates = core::parseVertexRanges(candidates, rig.numVertices());
+  if (!overlay.empty() && core::samePath(overlay, out))
+    throw core::Error("--overlay and --out name the same file (" + out + "); give the overlay PNG another name");
   const core::MapFitResult r = core::fitMarkerMap(take, rig, o);
   char buf[256];
   std::snprintf(buf, sizeof buf,

@@ -62,6 +62,10 @@ constexpr IntOption kHoldout{
     "holdout", "K",    0,
     0,         100000, "hide every K-th marker from the solve and report held-out marker RMS (0: off; K >= 2)",
     "off"};
+constexpr IntOption kMaxFrames{
+    "max-frames", "N", 1000000, 1, 2147483647, "refuse takes spanning more frames (README: Limits)"};
+constexpr RealOption kMaxMemory{
+    "max-memory", "GB", 8, 1e-6, 1e6, "refuse inputs or jobs estimated to need more memory (README: Limits)"};
 constexpr IntOption kThreads{
     "threads", "N", 0, 0, 256, "threads for unary costs, and for BP on dense graphs (0: all cores)", "all cores"};
 
@@ -92,6 +96,8 @@ void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
   add(app, kCompensate, v.compensate);
   add(app, kHoldout, v.holdout);
   add(app, kThreads, v.threads);
+  add(app, kMaxFrames, v.maxFrames);
+  add(app, kMaxMemory, v.maxMemoryGb);
 }
 
 void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJob& job) {
@@ -128,6 +134,8 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
   job.setup.threads = v.threads;
   job.params.bp.threads = job.setup.threads;  // 0: all cores on large (dense) graphs, one thread otherwise
   job.fps = v.take.fps;
+  job.limits.maxFrames = v.maxFrames;
+  job.limits.maxBytes = 1e9 * v.maxMemoryGb;
 }
 
 }  // namespace blendmap::app

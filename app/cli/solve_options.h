@@ -21,6 +21,8 @@ struct SolveOptionValues {
   options::SolveParamOptions solve;
   options::TakeOptions take;
   double globalKt = 0, tolerance = 0, refitMu = 0, refitSmooth = 0, refitKt = 0, blendRadius = 0;
+  long long maxFrames = 0;  ///< --max-frames (core::Limits)
+  double maxMemoryGb = 0;   ///< --max-memory, in GB (core::Limits)
   int setSize = 0, setCandidates = 0, k = 0, compensate = 0, holdout = 0, threads = 0;
   bool refit = false, coldStart = false, rawCosts = false, dense = false, consensus = false, noStabilize = false;
   std::string weights, graph, blend;

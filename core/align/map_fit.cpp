@@ -3,10 +3,12 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
 #include "core/align/alignment.h"
+#include "core/util/checked.h"
 #include "core/util/error.h"
 #include "core/util/json.h"
 #include "core/util/text_file.h"
@@ -28,7 +30,15 @@ int nearestVertex(const Rig& rig, const Eigen::Vector3d& p, const std::vector<in
 }
 
 MapFitResult fitMarkerMap(const Take& take, const Rig& rig, const MapFitOptions& o) {
-  if (o.landmarks.size() < 3) throw Error("fit-map needs at least three landmarks (marker,vertex)");
+  // Errors about one landmark start with where it was read; about all of them, with the landmark file.
+  const std::string source = !o.landmarkSource.empty() ? o.landmarkSource
+                             : !o.landmarks.empty()    ? o.landmarks[0].where.substr(0, o.landmarks[0].where.rfind(':'))
+                                                       : std::string();
+  auto at = [&](const MapLandmark& l) { return (l.where.empty() ? source : l.where) + ": "; };
+  const std::string inSource = source.empty() ? std::string() : source + ": ";
+  if (o.landmarks.size() < 3)
+    throw Error(inSource + "fit-map needs at least three landmarks (marker,vertex), found " +
+                std::to_string(o.landmarks.size()));
   int f = 0;
   if (o.frame >= 0) {
     auto it = std::find(take.frameNumbers.begin(), take.frameNumbers.end(), o.frame);
@@ -41,15 +51,16 @@ MapFitResult fitMarkerMap(const Take& take, const Rig& rig, const MapFitOptions&
   std::vector<int> landmarkOf(nm, -1);
   Eigen::MatrixXd src(o.landmarks.size(), 3), dst(o.landmarks.size(), 3);
   for (size_t k = 0; k < o.landmarks.size(); ++k) {
-    const int m = take.markerIndex(o.landmarks[k].marker);
-    if (m < 0) throw Error(take.source + ": the landmark marker '" + o.landmarks[k].marker + "' is not in the take");
-    const int v = o.landmarks[k].vertex;
+    const MapLandmark& l = o.landmarks[k];
+    const int m = take.markerIndex(l.marker);
+    if (m < 0) throw Error(at(l) + "the landmark marker '" + l.marker + "' is not in the take " + take.source);
+    const int v = l.vertex;
     if (v < 0 || v >= rig.numVertices())
-      throw Error("the landmark vertex " + std::to_string(v) + " of '" + o.landmarks[k].marker +
-                  "' is outside the rig");
+      throw Error(at(l) + "the landmark vertex " + std::to_string(v) + " of '" + l.marker + "' is outside the rig " +
+                  rig.source + " (0.." + std::to_string(rig.numVertices() - 1) + ")");
     if (!take.present(f, m))
-      throw Error(take.source + ": the landmark marker '" + o.landmarks[k].marker + "' is missing on the chosen frame");
-    if (landmarkOf[m] >= 0) throw Error("the landmark marker '" + o.landmarks[k].marker + "' is listed twice");
+      throw Error(at(l) + "the landmark marker '" + l.marker + "' is missing on the chosen frame of " + take.source);
+    if (landmarkOf[m] >= 0) throw Error(at(l) + "the landmark marker '" + l.marker + "' is listed twice");
     landmarkOf[m] = v;
     src.row(k) = take.positions[f].row(m);
     dst.row(k) = rig.neutral.row(v);
@@ -58,7 +69,7 @@ MapFitResult fitMarkerMap(const Take& take, const Rig& rig, const MapFitOptions&
     Eigen::MatrixXd c = src.rowwise() - src.colwise().mean();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(c);
     if (svd.singularValues()[1] < 1e-9 * std::max(1.0, svd.singularValues()[0]))
-      throw Error("the landmark markers are (nearly) collinear; choose landmarks spread over the face");
+      throw Error(inSource + "the landmark markers are (nearly) collinear; choose landmarks spread over the face");
   }
   MapFitResult r;
   fitSimilarity(src, dst, r.rotation, r.translation, r.scale);
@@ -132,19 +143,23 @@ std::vector<MapLandmark> readMapLandmarks(const std::string& path, const std::ve
       v = landmarkVertices[v];
     }
     if (v < 0 || v >= numVertices) throw Error(where + ": vertex " + std::to_string(v) + " is outside the rig");
-    out.push_back({f[0], static_cast<int>(v)});
+    out.push_back({f[0], static_cast<int>(v), where});
   }
   if (out.empty()) throw Error(path + ": no landmarks");
   return out;
 }
 
-std::vector<int> readIctLandmarkVertices(const std::string& jsonPath) {
+std::vector<int> readIctLandmarkVertices(const std::string& jsonPath, int numVertices) {
   const Json j = Json::parseFile(jsonPath);
-  const Json* lm = j.find("idx_to_landmark_verts");
+  const Json* lm = j.isObject() ? j.find("idx_to_landmark_verts") : nullptr;
   if (!lm) throw Error(jsonPath + ": no idx_to_landmark_verts (is this ICT-FaceKit's vertex_indices.json?)");
   std::vector<int> out;
-  for (const auto& v : lm->asArray(jsonPath + ": idx_to_landmark_verts"))
-    out.push_back(static_cast<int>(v.asNumber(jsonPath + ": a landmark vertex")));
+  const int64_t hi = numVertices >= 0 ? static_cast<int64_t>(numVertices) - 1 : std::numeric_limits<int>::max();
+  for (const auto& v : lm->asArray(jsonPath + ": idx_to_landmark_verts")) {
+    const std::string what = jsonPath + ": idx_to_landmark_verts[" + std::to_string(out.size()) + "]";
+    // The range test comes before the cast: 1e20 once overflowed it and the result was blamed on the CSV.
+    out.push_back(static_cast<int>(checkedWholeNumber(v.asNumber(what), 0, hi, what + " (a vertex of the rig)")));
+  }
   return out;
 }
 

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/formats/marker_map.h"
@@ -25,10 +26,16 @@ namespace blendmap::core {
 struct MapLandmark {
   std::string marker;  ///< take marker name
   int vertex = -1;     ///< rig vertex it sits on
+  std::string where;   ///< "landmarks.csv:4" where it was read (errors about it start with this; may be empty)
+
+  MapLandmark() = default;
+  MapLandmark(std::string marker_, int vertex_, std::string where_ = "")
+      : marker(std::move(marker_)), vertex(vertex_), where(std::move(where_)) {}
 };
 
 struct MapFitOptions {
   std::vector<MapLandmark> landmarks;  ///< at least three, not collinear
+  std::string landmarkSource;          ///< the landmark file, named by errors about the landmarks as a whole
   std::vector<int> candidates;         ///< vertices markers may snap to (empty: every vertex)
   int frame = -1;                      ///< take frame number to use (-1: the first frame)
   int refineIterations = 0;            ///< rounds of refit-and-snap on all markers (0: landmarks only)
@@ -49,12 +56,15 @@ struct MapFitResult {
 MapFitResult fitMarkerMap(const Take& take, const Rig& rig, const MapFitOptions& options);
 
 /// Landmarks from a CSV `marker,vertex` or `marker,landmark` (a 0-based index into `landmarkVertices`, e.g.
-/// ICT-FaceKit's idx_to_landmark_verts); extra columns (a comment) are ignored. Errors name the file and line.
+/// ICT-FaceKit's idx_to_landmark_verts); extra columns (a comment) are ignored. Errors name the file and line, and
+/// each landmark remembers its line (MapLandmark::where) for the errors fitMarkerMap reports about it.
 std::vector<MapLandmark> readMapLandmarks(const std::string& path, const std::vector<int>& landmarkVertices,
                                           int numVertices);
 
-/// ICT-FaceKit's landmark vertices: `idx_to_landmark_verts` of its vertex_indices.json.
-std::vector<int> readIctLandmarkVertices(const std::string& vertexIndicesJson);
+/// ICT-FaceKit's landmark vertices: `idx_to_landmark_verts` of its vertex_indices.json. Every entry must be a whole
+/// number from 0 to `numVertices` - 1 (no upper bound beyond int's when `numVertices` < 0); errors name the JSON
+/// file and the entry.
+std::vector<int> readIctLandmarkVertices(const std::string& vertexIndicesJson, int numVertices = -1);
 
 /// The candidate vertex nearest to `p` (all vertices when `candidates` is empty).
 int nearestVertex(const Rig& rig, const Eigen::Vector3d& p, const std::vector<int>& candidates);

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "core/util/checked.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {
@@ -56,8 +57,10 @@ C3dParams::C3dParams(const std::string& path, const std::string& bytes, const C3
       for (int d = 0; d < nd; ++d) prm.dims.push_back(b[q + static_cast<size_t>(d)]);
       q += static_cast<size_t>(nd);
       prm.data = q;
-      for (int d : prm.dims) prm.count *= static_cast<size_t>(d);
-      if (q + prm.count * static_cast<size_t>(std::abs(prm.type)) > size) throw truncated("parameter " + name);
+      const std::string sizeWhat = path + ": the dimensions of parameter " + name;
+      for (int d : prm.dims) prm.count = checkedMul(prm.count, static_cast<size_t>(d), sizeWhat);
+      const size_t bytes = checkedMul(prm.count, static_cast<size_t>(std::abs(prm.type)), sizeWhat);
+      if (bytes > size - q) throw truncated("parameter " + name);
       params_.push_back(std::move(prm));
     }
     if (offset == 0) return;

@@ -11,15 +11,29 @@
 namespace blendmap::core {
 
 namespace {
-// Seconds from "HH:MM:SS:FF.fff" at `rate` frames per second; false if malformed.
-bool parseTimecode(const std::string& tc, double rate, double& seconds) {
-  int h, m, s;
+// Seconds from "HH:MM:SS:FF.fff" at `rate` frames per second. Throws Error(`where`: ...) when malformed or when a
+// field is out of range: hours 0-23, minutes and seconds 0-59, the frame field from 0 to below 1000 (a recording's
+// frame within the second, with a sub-frame fraction). A 9999-hour timecode once overflowed the frame count.
+double parseTimecode(const std::string& tc, double rate, const std::string& where) {
+  long h, m, s;
   double frames;
   char c1, c2, c3;
   std::istringstream in(tc);
-  if (!(in >> h >> c1 >> m >> c2 >> s >> c3 >> frames) || c1 != ':' || c2 != ':' || c3 != ':') return false;
-  seconds = h * 3600.0 + m * 60.0 + s + frames / rate;
-  return true;
+  if (!(in >> h >> c1 >> m >> c2 >> s >> c3 >> frames) || c1 != ':' || c2 != ':' || c3 != ':' ||
+      (in >> std::ws, !in.eof()))
+    throw Error(where + ": the timecode '" + tc + "' is not HH:MM:SS:FF.fff");
+  auto outside = [&](const char* field, const std::string& value, const char* range) {
+    return Error(where + ": the timecode '" + tc + "' has " + field + " " + value + ", outside " + range);
+  };
+  if (h < 0 || h > 23) throw outside("hour", std::to_string(h), "0..23");
+  if (m < 0 || m > 59) throw outside("minute", std::to_string(m), "0..59");
+  if (s < 0 || s > 59) throw outside("second", std::to_string(s), "0..59");
+  if (!(frames >= 0.0 && frames < 1000.0)) {
+    std::ostringstream v;
+    v << frames;
+    throw outside("frame", v.str(), "0..999");
+  }
+  return static_cast<double>(h) * 3600.0 + static_cast<double>(m) * 60.0 + static_cast<double>(s) + frames / rate;
 }
 }  // namespace
 
@@ -35,7 +49,7 @@ std::string arkitToRigName(const std::string& arkit) {
   return n;
 }
 
-LiveLinkTake readLiveLinkCsv(const std::string& path, double fps) {
+LiveLinkTake readLiveLinkCsv(const std::string& path, double fps, const ReadLimits& limits) {
   const std::string text = readTextFile(path, "Live Link Face CSV");
   std::istringstream in(text);
   std::string line;
@@ -64,15 +78,17 @@ LiveLinkTake readLiveLinkCsv(const std::string& path, double fps) {
     if (f.size() < header.size())
       throw Error(where + ": expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()) +
                   " (is the file truncated?)");
-    double t;
-    if (!parseTimecode(f[0], recordRate, t))
-      throw Error(where + ": the timecode '" + f[0] + "' is not HH:MM:SS:FF.fff");
+    const double t = parseTimecode(f[0], recordRate, where);
     Eigen::VectorXd v(columns.size());
     for (size_t k = 0; k < columns.size(); ++k)
       if (!parseDouble(f[columns[k]], v[static_cast<Eigen::Index>(k)]))
         throw Error(where + ": " + take.channels[k] + " = '" + f[columns[k]] + "' is not a number");
     if (!times.empty() && t <= times.back())
       throw Error(where + ": the timecode does not increase (" + f[0] + "); is the file sorted?");
+    // The resampled grid spans the whole recording: a jump is checked where it is, before anything is allocated.
+    if (!times.empty())
+      checkFrameLimit(static_cast<int64_t>(std::floor((t - times.front()) * recordRate + 1e-6)) + 1, limits, where,
+                      "the timecodes up to " + f[0]);
     times.push_back(t);
     rows.push_back(std::move(v));
   }
@@ -80,6 +96,9 @@ LiveLinkTake readLiveLinkCsv(const std::string& path, double fps) {
   take.fps = recordRate;
   const double dt = 1.0 / take.fps;
   const int n = static_cast<int>(std::floor((times.back() - times.front()) / dt + 1e-6)) + 1;
+  checkMemoryLimit(static_cast<double>(n) * 8.0 * static_cast<double>(take.channels.size()), limits, path,
+                   "the resampled curves (" + std::to_string(n) + " frames x " + std::to_string(take.channels.size()) +
+                       " channels)");
   take.values.resize(n, static_cast<Eigen::Index>(take.channels.size()));
   size_t k = 0;
   int exact = 0;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/formats/rig.h"
+#include "core/util/limits.h"
 
 namespace blendmap::core {
 
@@ -25,7 +26,9 @@ struct LiveLinkTake {
 };
 
 /// Reads and resamples a Live Link Face CSV onto `fps` (the recording's rate when 0: taken from the timecodes).
-LiveLinkTake readLiveLinkCsv(const std::string& path, double fps = 60.0);
+/// Timecode fields out of range (hours 0-23, minutes and seconds 0-59, frames 0-999) and recordings whose
+/// resampled grid would exceed `limits` are refused naming the line.
+LiveLinkTake readLiveLinkCsv(const std::string& path, double fps = 60.0, const ReadLimits& limits = {});
 
 /// "EyeBlinkLeft" -> "eyeBlink_L".
 std::string arkitToRigName(const std::string& arkit);

@@ -18,6 +18,7 @@ MarkerMap readMarkerMap(const std::string& path, int numVertices) {
   std::istringstream in(text);
   std::string line;
   MarkerMap map;
+  map.source = path;
   int lineNo = 0;
   bool header = false;
   while (std::getline(in, line)) {
@@ -40,6 +41,7 @@ MarkerMap readMarkerMap(const std::string& path, int numVertices) {
     if (map.find(f[0]) >= 0) throw Error(where + ": marker '" + f[0] + "' is mapped twice");
     map.markers.push_back(f[0]);
     map.vertices.push_back(static_cast<int>(v));
+    map.lines.push_back(lineNo);
   }
   if (map.markers.empty()) throw Error(path + ": the marker map is empty");
   return map;
@@ -74,11 +76,25 @@ std::vector<int> resolveMarkerVertices(const Take& take, const MarkerMap* map, i
     unmapped.push_back(name);
   }
   if (!unmapped.empty()) {
-    std::string list;
-    for (size_t i = 0; i < unmapped.size() && i < 12; ++i) list += (i ? ", " : "") + unmapped[i];
-    if (unmapped.size() > 12) list += ", ... (" + std::to_string(unmapped.size()) + " in all)";
-    throw Error(take.source + ": no rig vertex for marker" + (unmapped.size() > 1 ? "s " : " ") + list +
-                (map ? "; add them to the marker map" : "; give a marker map with --map <map.csv> (marker,vertex)"));
+    auto quotedList = [](const std::vector<std::string>& names) {
+      std::string list;
+      for (size_t i = 0; i < names.size() && i < 12; ++i) list += (i ? ", '" : "'") + names[i] + "'";
+      if (names.size() > 12) list += ", ... (" + std::to_string(names.size()) + " in all)";
+      return list;
+    };
+    const std::string markers = std::string(unmapped.size() > 1 ? "markers " : "marker ") + quotedList(unmapped);
+    if (!map) throw Error(take.source + ": no rig vertex for " + markers + "; give a marker map with --map <map.csv>");
+    // A map row naming no take marker beside a take marker without a row is most likely a damaged row: blame it.
+    const std::string mapName = map->source.empty() ? std::string("the marker map") : map->source;
+    for (size_t k = 0; k < map->markers.size(); ++k) {
+      if (take.markerIndex(map->markers[k]) >= 0) continue;
+      const int line = k < map->lines.size() ? map->lines[k] : 0;
+      throw Error(mapName + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": the row for marker '" +
+                  map->markers[k] + "' matches no marker of the take " + take.source + ", which has no row for " +
+                  markers + "; is this row damaged or misspelt?");
+    }
+    throw Error(take.source + ": no rig vertex for " + markers + " in the marker map " + mapName +
+                "; add them to the map");
   }
   return out;
 }

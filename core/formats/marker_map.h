@@ -14,6 +14,8 @@ namespace blendmap::core {
 struct MarkerMap {
   std::vector<std::string> markers;  ///< marker names
   std::vector<int> vertices;         ///< rig vertex of each marker, same length
+  std::string source;                ///< file it was read from ("" when made in memory)
+  std::vector<int> lines;            ///< 1-based line of each marker's row in `source` (empty, or 0: not from a file)
   int find(const std::string& marker) const;
 };
 
@@ -23,7 +25,8 @@ MarkerMap readMarkerMap(const std::string& path, int numVertices);
 std::string markerMapCsvText(const MarkerMap& map);
 
 /// The rig vertex of every marker of the take, in the take's marker order. Markers neither in `map` (may be null)
-/// nor named `v<index>` are an error that lists them.
+/// nor named `v<index>` are an error that lists them; when the map has rows that match no take marker (a damaged
+/// row), the error names the map file and the first such row instead of blaming the take.
 std::vector<int> resolveMarkerVertices(const Take& take, const MarkerMap* map, int numVertices);
 
 }  // namespace blendmap::core

@@ -21,6 +21,7 @@ void setMarkerVertex(MarkerMap& map, const std::string& marker, int vertex, int 
   } else {
     map.markers.push_back(marker);
     map.vertices.push_back(vertex);
+    if (!map.lines.empty()) map.lines.push_back(0);  // not from the file
   }
 }
 
@@ -29,6 +30,7 @@ bool removeMarker(MarkerMap& map, const std::string& marker) {
   if (k < 0) return false;
   map.markers.erase(map.markers.begin() + k);
   map.vertices.erase(map.vertices.begin() + k);
+  if (k < static_cast<int>(map.lines.size())) map.lines.erase(map.lines.begin() + k);
   return true;
 }
 

@@ -1,10 +1,12 @@
 #include "core/formats/maya_ascii.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <unordered_map>
 
 #include "core/util/error.h"
+#include "core/util/limits.h"
 #include "core/util/text_file.h"
 
 namespace blendmap::core {
@@ -322,16 +324,15 @@ class SceneParser {
       throw Error(at(line) + ": curve '" + c.name + "': .ktv[" + str(range) + "] needs " + std::to_string(2 * pairs) +
                   " numbers (" + std::to_string(pairs) + " time/value pairs), found " + std::to_string(found) +
                   (found < 2 * pairs ? " (is the file truncated?)" : ""));
-    if (c.t.size() < static_cast<size_t>(b + 1)) {
-      c.t.resize(b + 1, 0.0);
-      c.v.resize(b + 1, 0.0);
-      c.given.resize(b + 1, 0);
-    }
+    // Keys are collected as given and ordered once the file is read (parseMayaAscii), so memory follows the
+    // number of keys written, not the largest index a line names.
     const std::string context = "a key of curve '" + c.name + "'";
     for (size_t k = 0; k < pairs; ++k) {
-      c.t[a + k] = number(toks[first + 2 * k], context);
-      c.v[a + k] = number(toks[first + 2 * k + 1], context);
-      c.given[a + k] = 1;
+      const MayaToken& value = toks[first + 2 * k + 1];
+      MayaKey key{a + static_cast<long>(k), number(toks[first + 2 * k], context), number(value, context)};
+      if (!coordinateInRange(key.value))
+        throw Error(at(value.line) + ": curve '" + c.name + "': " + coordinateRangeMessage(key.value));
+      c.given.push_back(key);
     }
     sawKeys_ = true;
   }
@@ -346,12 +347,17 @@ class SceneParser {
       values.push_back(&toks[i]);
     }
     const std::string context = "the translate of '" + t.name + "'";
+    auto coordinate = [&](const MayaToken& tok) {
+      const double v = number(tok, context);
+      if (!coordinateInRange(v)) throw Error(at(tok.line) + ": " + context + ": " + coordinateRangeMessage(v));
+      return v;
+    };
     if (attr == "t" || attr == "translate") {
       if (values.size() != 3) return;
-      for (int k = 0; k < 3; ++k) t.translate[k] = number(*values[k], context);
+      for (int k = 0; k < 3; ++k) t.translate[k] = coordinate(*values[k]);
     } else if (int axis = mayaTranslateAxis(str(attr)); axis >= 0 && attr.find('.') == std::string_view::npos) {
       if (values.size() != 1) return;
-      t.translate[axis] = number(*values[0], context);
+      t.translate[axis] = coordinate(*values[0]);
     }
   }
 
@@ -460,6 +466,25 @@ MayaScene parseMayaAscii(const std::string& text, const std::string& path) {
   toks.reserve(1024);
   while (lexer.next(toks))
     if (!toks.empty()) parser.statement(toks);
+  // Each curve's keys in index order (a later statement giving the same index wins, as in Maya); every index from 0
+  // to the largest must have been given.
+  for (MayaCurve& c : scene.curves) {
+    std::stable_sort(c.given.begin(), c.given.end(),
+                     [](const MayaKey& x, const MayaKey& y) { return x.index < y.index; });
+    c.t.clear();
+    c.v.clear();
+    for (size_t k = 0; k < c.given.size(); ++k) {
+      if (k + 1 < c.given.size() && c.given[k + 1].index == c.given[k].index) continue;
+      const long expected = static_cast<long>(c.t.size());
+      if (c.given[k].index != expected)
+        throw Error(path + ":" + std::to_string(c.line) + ": curve '" + c.name + "': key " + std::to_string(expected) +
+                    " is never given (is the file truncated?)");
+      c.t.push_back(c.given[k].time);
+      c.v.push_back(c.given[k].value);
+    }
+    c.given.clear();
+    c.given.shrink_to_fit();
+  }
   return scene;
 }
 

@@ -15,7 +15,8 @@
 // Everything else is skipped. How curves become marker samples is take_maya.h's business.
 //
 // Errors name the file and line: a statement or string cut off by the end of the file, malformed numbers, a
-// `.ktv` list with the wrong number of values, unknown units or units changing after keys were written.
+// `.ktv` list with the wrong number of values, a key index never given, unknown units or units changing after keys
+// were written, and key values or static translates outside the coordinate range (util/limits.h).
 
 #include <string>
 #include <string_view>
@@ -24,7 +25,7 @@
 
 namespace blendmap::core {
 
-/// The most keys one curve may declare or index (and the most frames a key grid may span by default).
+/// The most keys one curve may declare or index.
 inline constexpr long kMayaMaxKeys = 10'000'000;
 
 struct MayaUnits {
@@ -43,14 +44,21 @@ struct MayaTransform {
   int curve[3] = {-1, -1, -1};  ///< the animCurveTL driving each axis (filled by the take binding)
 };
 
+/// One `.ktv` time/value pair as written.
+struct MayaKey {
+  long index = 0;
+  double time = 0.0;
+  double value = 0.0;
+};
+
 struct MayaCurve {
   std::string name;
   int line = 0;
   long declared = -1;  ///< `setAttr -s` key count, -1 when not declared
   int declaredLine = 0;
-  std::vector<double> t, v;  ///< key times and values, by key index
-  std::vector<char> given;   ///< whether each key index was written
-  bool used = false;         ///< drives an axis (filled by the take binding)
+  std::vector<double> t, v;    ///< key times and values, by key index 0..n-1 (every index given)
+  std::vector<MayaKey> given;  ///< the keys as written, while parsing (empty once parseMayaAscii returns)
+  bool used = false;           ///< drives an axis (filled by the take binding)
 };
 
 struct MayaConnection {

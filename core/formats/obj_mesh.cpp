@@ -9,13 +9,15 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 #include "core/util/text_file.h"
 
 namespace blendmap::core {
 
 namespace {
-// tinyobjloader reads "v 1.0" or "v 1 x 2" as a vertex with zeros; a truncated file typically ends on such a line.
-// One cheap pass over the vertex lines catches that, with the line number.
+// tinyobjloader reads "v 1.0" or "v 1 x 2" as a vertex with zeros (a truncated file typically ends on such a line)
+// and takes "v nan nan nan" as it is. One cheap pass over the vertex lines catches both, with the line number:
+// every vertex needs three numbers, each finite and within the coordinate bound (util/limits.h).
 void checkVertexLines(const std::string& path, const std::string& text) {
   size_t pos = 0;
   int line = 0;
@@ -31,8 +33,10 @@ void checkVertexLines(const std::string& path, const std::string& text) {
         while (p < stop && (*p == ' ' || *p == '\t')) ++p;
         if (p >= stop || *p == '\r') break;
         char* q = nullptr;
-        std::strtod(p, &q);
+        const double v = std::strtod(p, &q);
         if (q == p || (q < stop && *q != ' ' && *q != '\t' && *q != '\r')) break;
+        if (!coordinateInRange(v))
+          throw Error(path + ":" + std::to_string(line) + ": a vertex has " + coordinateRangeMessage(v));
         p = q;
         ++numbers;
       }

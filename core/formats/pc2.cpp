@@ -2,8 +2,10 @@
 
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 #include "core/util/error.h"
+#include "core/util/text_file.h"
 
 namespace blendmap::core {
 
@@ -55,28 +57,47 @@ void Pc2Writer::write(const Eigen::MatrixXd& points) {
 }
 
 Pc2Header readPc2Header(const std::string& path) {
+  requireRegularFile(path, "point cache");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the point cache (check the path)");
   return parseHeader(in, path);
 }
 
-std::vector<Eigen::MatrixXd> readPc2(const std::string& path, Pc2Header* headerOut) {
+std::vector<Eigen::MatrixXd> readPc2(const std::string& path, Pc2Header* headerOut, const ReadLimits& limits) {
+  requireRegularFile(path, "point cache");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the point cache (check the path)");
   Pc2Header h = parseHeader(in, path);
   in.seekg(0, std::ios::end);
-  const long long size = in.tellg();
-  const long long expected = 32 + static_cast<long long>(h.samples) * h.points * 12;
-  if (size < expected)
-    throw Error(path + ": the point cache is truncated (" + std::to_string(size) + " bytes, the header promises " +
-                std::to_string(expected) + ")");
+  const auto size = static_cast<unsigned long long>(in.tellg());
+  // points x samples x 12 in unsigned 128-bit arithmetic: 2^31 x 2^31 x 12 overflows 64 bits and once wrapped
+  // to a negative size that passed the check.
+  const unsigned __int128 expected =
+      32 + static_cast<unsigned __int128>(h.samples) * static_cast<unsigned __int128>(h.points) * 12u;
+  if (size < expected) {
+    const std::string promised = expected > std::numeric_limits<unsigned long long>::max()
+                                     ? std::string("more than 2^64")
+                                     : std::to_string(static_cast<unsigned long long>(expected));
+    throw Error(path + ": the point cache is truncated (" + std::to_string(size) + " bytes, the header's " +
+                std::to_string(h.points) + " points x " + std::to_string(h.samples) + " samples promise " + promised +
+                ")");
+  }
+  checkMemoryLimit(
+      static_cast<double>(h.samples) * (24.0 * h.points + 64.0), limits, path,
+      "the point cache (" + std::to_string(h.samples) + " samples x " + std::to_string(h.points) + " points)");
   in.seekg(32);
   std::vector<Eigen::MatrixXd> frames(h.samples, Eigen::MatrixXd(h.points, 3));
   std::vector<float> buf(static_cast<size_t>(h.points) * 3);
   for (int s = 0; s < h.samples; ++s) {
     in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size() * 4));
     for (int v = 0; v < h.points; ++v)
-      for (int k = 0; k < 3; ++k) frames[s](v, k) = buf[3 * v + k];
+      for (int k = 0; k < 3; ++k) {
+        const float x = buf[3 * static_cast<size_t>(v) + k];
+        if (!coordinateInRange(x))
+          throw Error(path + ": sample " + std::to_string(s) + ", point " + std::to_string(v) + ": " +
+                      coordinateRangeMessage(x));
+        frames[s](v, k) = x;
+      }
   }
   if (headerOut) *headerOut = h;
   return frames;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/util/limits.h"
+
 namespace blendmap::core {
 
 struct Pc2Header {
@@ -33,8 +35,11 @@ class Pc2Writer {
   std::vector<float> buffer_;
 };
 
-/// Reads a whole PC2 file into #samples matrices of #points by 3. Errors name the file and what is wrong.
-std::vector<Eigen::MatrixXd> readPc2(const std::string& path, Pc2Header* header = nullptr);
+/// Reads a whole PC2 file into #samples matrices of #points by 3. Errors name the file and what is wrong: a header
+/// promising more data than the file holds, more memory than `limits.maxBytes`, a position that is not finite or
+/// outside kMaxCoordinate (util/limits.h).
+std::vector<Eigen::MatrixXd> readPc2(const std::string& path, Pc2Header* header = nullptr,
+                                     const ReadLimits& limits = {});
 /// Reads only the header (cheap validation).
 Pc2Header readPc2Header(const std::string& path);
 

@@ -11,6 +11,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/json.h"
+#include "core/util/limits.h"
 #include "core/util/text_file.h"
 
 namespace fs = std::filesystem;
@@ -27,8 +28,22 @@ struct RigFiles {
 RigFiles filesFromFolder(const std::string& folder) {
   RigFiles files;
   std::vector<std::string> objs;
-  for (const auto& entry : fs::directory_iterator(folder))
-    if (entry.is_regular_file() && fileExtension(entry.path().string()) == "obj") objs.push_back(entry.path().string());
+  std::error_code ec;
+  fs::directory_iterator it(folder, ec);
+  if (ec) throw Error(folder + ": cannot list the rig folder: " + ec.message());
+  for (; it != fs::directory_iterator(); it.increment(ec)) {
+    if (ec) throw Error(folder + ": cannot list the rig folder: " + ec.message());
+    const std::string p = it->path().string();
+    if (fileExtension(p) != "obj") continue;
+    // Following a symlink can fail (a link to itself: ELOOP); say which entry instead of "filesystem error".
+    const bool regular = it->is_regular_file(ec);
+    if (ec == std::errc::too_many_symbolic_link_levels)
+      throw Error(p +
+                  ": is a symbolic link that cannot be followed (too many levels of symbolic links: it points "
+                  "at itself or at a loop); remove it or point it at an OBJ");
+    if (ec) throw Error(p + ": cannot read this entry of the rig folder: " + ec.message());
+    if (regular) objs.push_back(p);
+  }
   std::sort(objs.begin(), objs.end());
   if (objs.empty()) throw Error(folder + ": no .obj files in this rig folder");
   std::vector<std::string> neutrals;
@@ -89,6 +104,16 @@ Rig loadRig(const std::string& path, const RigLoadOptions& options) {
   std::vector<ObjMesh> meshes(total);
   std::vector<std::string> paths = {files.neutral};
   paths.insert(paths.end(), files.posePaths.begin(), files.posePaths.end());
+  // Memory before parsing: an OBJ line of at least 8 bytes becomes 24 bytes of doubles while it is read and again
+  // as a pose delta; about three times the files' total size covers a typical rig.
+  double fileBytes = 0.0;
+  for (const auto& p : paths) {
+    requireRegularFile(p, "OBJ mesh");
+    fileBytes += static_cast<double>(fs::file_size(p, ec));
+  }
+  checkMemoryLimit(3.0 * fileBytes, options.limits, path,
+                   "the rig (" + std::to_string(total) + " OBJ files, " +
+                       std::to_string(static_cast<long long>(fileBytes / 1e3)) + " kB)");
 
   std::atomic<int> next{0}, done{0};
   std::atomic<bool> cancelled{false};

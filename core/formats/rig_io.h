@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/formats/rig.h"
+#include "core/util/limits.h"
 
 namespace blendmap::core {
 
@@ -20,6 +21,8 @@ struct RigLoadOptions {
   std::function<bool(int, int)> progress;
   /// Threads used to parse OBJ files (0 = hardware concurrency).
   int threads = 0;
+  /// Memory bound (util/limits.h), checked from the OBJ files' sizes before any is parsed.
+  ReadLimits limits;
 };
 
 /// Loads a rig folder or manifest. Throws Error with a message naming the file at fault. Non-manifold and

@@ -4,6 +4,7 @@
 #include <unordered_set>
 
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace blendmap::core {
 
@@ -31,6 +32,15 @@ void Take::validate() const {
     if (!seen.insert(n).second) throw Error(source + ": marker '" + n + "' appears twice");
   for (const auto& p : positions)
     if (p.rows() != numMarkers() || p.cols() != 3) throw Error(source + ": internal: a frame has the wrong size");
+  // The readers check coordinates line by line; this catches takes made in memory (synth, the studio, tests).
+  for (int f = 0; f < numFrames(); ++f)
+    for (int m = 0; m < numMarkers(); ++m)
+      for (int k = 0; k < 3; ++k) {
+        const double v = positions[f](m, k);
+        if (!std::isnan(positions[f](m, 0)) && !coordinateInRange(v))
+          throw Error(source + ": frame " + std::to_string(frameNumbers[f]) + ", marker '" + markerNames[m] +
+                      "': " + coordinateRangeMessage(v));
+      }
   for (int m = 0; m < numMarkers(); ++m) {
     bool any = false;
     for (int f = 0; f < numFrames() && !any; ++f) any = present(f, m);

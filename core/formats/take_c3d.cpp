@@ -9,7 +9,9 @@
 
 #include "core/formats/c3d_codec.h"
 #include "core/formats/c3d_params.h"
+#include "core/util/checked.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 #include "core/util/text_file.h"
 
 namespace blendmap::core {
@@ -57,16 +59,21 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
   auto numberOr = [&](const char* group, const char* name, double fallback, bool asUnsigned = false) {
     return params.numberOr(group, name, fallback, asUnsigned);
   };
+  // Counts may be stored as floats: each must be a whole number in range before it becomes an integer.
+  constexpr int64_t kMaxInt = std::numeric_limits<int>::max();
+  auto count = [&](double v, const char* name, int64_t lo, int64_t hi) {
+    return checkedWholeNumber(v, lo, hi, path + ": " + name);
+  };
   const unsigned headerPoints = codec.u16(b + 2), headerAnalog = codec.u16(b + 4);
   const unsigned headerFirst = codec.u16(b + 6), headerLast = codec.u16(b + 8);
   const double headerScale = codec.f32(b + 12);
   const unsigned headerDataStart = codec.u16(b + 16), headerSamples = codec.u16(b + 18);
   const double headerRate = codec.f32(b + 20);
 
-  const long points = std::lround(numberOr("POINT", "USED", headerPoints, true));
+  const int64_t points = count(numberOr("POINT", "USED", headerPoints, true), "POINT:USED", 0, kMaxInt);
   const double scale = numberOr("POINT", "SCALE", headerScale);
   double rate = numberOr("POINT", "RATE", headerRate);
-  long dataStart = std::lround(numberOr("POINT", "DATA_START", 0, true));
+  int64_t dataStart = count(numberOr("POINT", "DATA_START", 0, true), "POINT:DATA_START", 0, kMaxInt);
   if (dataStart <= 0) dataStart = headerDataStart;
   info.scale = scale;
   if (const C3dParam* u = params.find("POINT", "UNITS")) {
@@ -80,18 +87,19 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
   info.storage = scale < 0 ? C3dStorage::Float : C3dStorage::Integer;
 
   // Frame count: POINT:FRAMES, with the long-take conventions when it says 65535; else the header range.
-  long frames = 0;
-  long firstFrame = headerFirst;
+  int64_t frames = 0;
+  int64_t firstFrame = headerFirst;
   if (const C3dParam* p = params.find("POINT", "FRAMES"); p && p->count > 0 && p->type != -1) {
-    frames = std::lround(params.number(*p, 0, true));
+    frames = count(params.number(*p, 0, true), "POINT:FRAMES", 0, kMaxInt);
     if (frames == 65535) {
       const C3dParam* s = params.find("TRIAL", "ACTUAL_START_FIELD");
       const C3dParam* e = params.find("TRIAL", "ACTUAL_END_FIELD");
       if (const C3dParam* l = params.find("POINT", "LONG_FRAMES"); l && l->count > 0 && l->type != -1) {
-        frames = std::lround(params.number(*l, 0, true));
+        frames = count(params.number(*l, 0, true), "POINT:LONG_FRAMES", 0, kMaxInt);
       } else if (s && e && s->count >= 2 && e->count >= 2 && s->type == 2 && e->type == 2) {
-        const long start = std::lround(params.number(*s, 0, true) + 65536.0 * params.number(*s, 1, true));
-        const long end = std::lround(params.number(*e, 0, true) + 65536.0 * params.number(*e, 1, true));
+        // Two unsigned 16-bit words each: exact in a double, at most 2^32 - 1.
+        const auto start = static_cast<int64_t>(params.number(*s, 0, true) + 65536.0 * params.number(*s, 1, true));
+        const auto end = static_cast<int64_t>(params.number(*e, 0, true) + 65536.0 * params.number(*e, 1, true));
         if (end >= start) {
           frames = end - start + 1;
           firstFrame = start;
@@ -102,17 +110,17 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
     frames = static_cast<long>(headerLast) - static_cast<long>(headerFirst) + 1;
   }
   if (frames <= 0) throw Error(path + ": the file has no frames (POINT:FRAMES is 0)");
-  if (frames > 50'000'000) throw Error(path + ": the frame count " + std::to_string(frames) + " is not plausible");
+  checkFrameLimit(frames, options.limits, path, "its " + std::to_string(frames) + " frames");
 
   // Analog samples interleaved after each frame's points.
-  long analogValues = 0;
+  int64_t analogValues = 0;
   if (const C3dParam* used = params.find("ANALOG", "USED"); used && used->count > 0 && used->type != -1) {
-    info.analogChannels = static_cast<int>(std::lround(params.number(*used, 0, true)));
+    info.analogChannels = static_cast<int>(count(params.number(*used, 0, true), "ANALOG:USED", 0, kMaxInt));
     if (info.analogChannels > 0) {
       const double analogRate = numberOr("ANALOG", "RATE", 0.0);
       if (analogRate > 0.0 && rate > 0.0) {
         const double ratio = analogRate / rate;
-        const long spf = std::lround(ratio);
+        const long spf = std::isfinite(ratio) && ratio < 1e9 ? std::lround(ratio) : 0;
         if (spf < 1 || std::abs(ratio - static_cast<double>(spf)) > 1e-3 * ratio)
           throw Error(path + ": ANALOG:RATE (" + std::to_string(analogRate) +
                       ") is not a whole multiple of POINT:RATE (" + std::to_string(rate) +
@@ -125,7 +133,9 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
                     " but neither ANALOG:RATE nor the header says how many analog samples each frame holds");
       }
     }
-    analogValues = static_cast<long>(info.analogChannels) * info.analogSamplesPerFrame;
+    analogValues = static_cast<int64_t>(checkedMul(static_cast<size_t>(info.analogChannels),
+                                                   static_cast<size_t>(info.analogSamplesPerFrame),
+                                                   path + ": ANALOG:USED x analog samples per frame"));
   } else {
     analogValues = headerAnalog;
     info.analogSamplesPerFrame = static_cast<int>(headerSamples);
@@ -137,11 +147,15 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
     throw Error(path + ": the file gives no usable frame rate; give a positive --fps");
 
   const size_t word = info.storage == C3dStorage::Float ? 4 : 2;
-  const size_t frameBytes = (4 * static_cast<size_t>(points) + static_cast<size_t>(analogValues)) * word;
+  // Sizes in 64 bits, each step checked: a wrapped frame size once divided by zero.
+  const std::string sizeWhat = path + ": the frame size (POINT:USED and the analog values)";
+  const size_t frameBytes = checkedMul(
+      checkedAdd(checkedMul(4, static_cast<size_t>(points), sizeWhat), static_cast<size_t>(analogValues), sizeWhat),
+      word, sizeWhat);
   if (dataStart < 2)
     throw Error(path + ": POINT:DATA_START is " + std::to_string(dataStart) +
                 " (must be 2 or more): the file is corrupt");
-  const size_t dataOffset = static_cast<size_t>(dataStart - 1) * kC3dBlock;
+  const size_t dataOffset = checkedMul(static_cast<size_t>(dataStart - 1), kC3dBlock, path + ": POINT:DATA_START");
   const size_t available = dataOffset <= size ? (size - dataOffset) / frameBytes : 0;
   if (available < static_cast<size_t>(frames))
     throw Error(path + ": the data section is cut short: " + std::to_string(frames) + " frames of " +
@@ -167,6 +181,8 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
   // The samples.
   const int nm = static_cast<int>(points);
   const int nf = static_cast<int>(frames);
+  checkMemoryLimit(takeBytes(nf, nm), options.limits, path,
+                   "the take (" + std::to_string(nf) + " frames x " + std::to_string(nm) + " points)");
   std::vector<Eigen::MatrixXd> positions(nf, Eigen::MatrixXd::Constant(nm, 3, kNaN));
   std::vector<char> anySample(nm, 0);
   for (int f = 0; f < nf; ++f) {
@@ -188,6 +204,10 @@ Take readTakeC3d(const std::string& path, const TakeLoadOptions& options, C3dInf
         valid = codec.i16(s + 6) >= 0;
       }
       if (!valid) continue;
+      for (double v : {x, y, z})
+        if (!coordinateInRange(v))
+          throw Error(path + ": frame " + std::to_string(firstFrame + f) + ", marker '" + labels[m] +
+                      "': " + coordinateRangeMessage(v));
       P(m, 0) = x;
       P(m, 1) = y;
       P(m, 2) = z;

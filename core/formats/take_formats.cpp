@@ -43,9 +43,7 @@ const std::vector<TakeReader>& readers() {
 }  // namespace
 
 const TakeReader* findTakeReader(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(path + ": take not found (check the path)");
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, expected a take file");
+  requireRegularFile(path, "take");  // before opening: a FIFO would block, a device never end
   std::ifstream in(path, std::ios::binary);
   std::string head(512, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));

@@ -91,8 +91,9 @@ Take readTakeCsv(const std::string& path, const TakeLoadOptions& options) {
       throw Error(where + ": expected " + std::to_string(needed) + " fields, found " + std::to_string(f.size()) +
                   " (is the file truncated?)");
     long frame;
-    if (!parseInt(f[col[0]], frame) || frame < 0)
-      throw Error(where + ": the frame '" + f[col[0]] + "' is not a non-negative integer");
+    if (!parseInt(f[col[0]], frame) || frame < 0 || frame > std::numeric_limits<int>::max())
+      throw Error(where + ": the frame '" + f[col[0]] + "' is not an integer from 0 to " +
+                  std::to_string(std::numeric_limits<int>::max()));
     const std::string& name = f[col[1]];
     if (name.empty()) throw Error(where + ": the marker name is empty");
     double xyz[3];
@@ -105,6 +106,7 @@ Take readTakeCsv(const std::string& path, const TakeLoadOptions& options) {
                       "'); to mark an occluded sample, leave its row out");
         throw Error(where + ": marker '" + name + "': '" + s + "' is not a number");
       }
+      if (!coordinateInRange(xyz[k])) throw Error(where + ": marker '" + name + "': " + coordinateRangeMessage(xyz[k]));
     }
     auto it = markerIndex.find(name);
     int m;
@@ -120,9 +122,13 @@ Take readTakeCsv(const std::string& path, const TakeLoadOptions& options) {
   if (samples.empty()) throw Error(path + ": the take has a header but no samples");
   long first = samples[0].frame, last = samples[0].frame;
   for (const auto& s : samples) first = std::min(first, s.frame), last = std::max(last, s.frame);
-  if (last - first > 10'000'000) throw Error(path + ": frame numbers span more than ten million frames");
-  const int nf = static_cast<int>(last - first + 1);
+  const int64_t span = static_cast<int64_t>(last) - first + 1;
+  checkFrameLimit(span, options.limits, path,
+                  "the frame numbers " + std::to_string(first) + " .. " + std::to_string(last));
+  const int nf = static_cast<int>(span);
   const int nm = take.numMarkers();
+  checkMemoryLimit(takeBytes(nf, nm), options.limits, path,
+                   "the take (" + std::to_string(nf) + " frames x " + std::to_string(nm) + " markers)");
   take.positions.assign(nf, Eigen::MatrixXd::Constant(nm, 3, kNaN));
   for (int f = 0; f < nf; ++f) take.frameNumbers.push_back(static_cast<int>(first + f));
   for (const auto& s : samples) {
@@ -158,12 +164,17 @@ Take readTakeTrc(const std::string& path, const TakeLoadOptions& options) {
     if (!nameFields[k].empty()) take.markerNames.push_back(nameFields[k]);
   const int nm = take.numMarkers();
   if (nm == 0) throw Error(path + ":4: the TRC names no markers");
+  // One line per frame: the line count bounds the frames before any is allocated.
+  checkFrameLimit(static_cast<int64_t>(lines.size()) - 5, options.limits, path, "the TRC's lines");
+  checkMemoryLimit(takeBytes(static_cast<double>(lines.size()) - 5, nm), options.limits, path,
+                   "the take (" + std::to_string(lines.size() - 5) + " lines x " + std::to_string(nm) + " markers)");
   for (size_t l = 5; l < lines.size(); ++l) {
     if (blank(lines[l])) continue;
     const std::string where = path + ":" + std::to_string(l + 1);
     auto f = splitFields(lines[l], '\t');
     long frame;
-    if (!parseInt(f[0], frame)) throw Error(where + ": the frame number '" + f[0] + "' is not an integer");
+    if (!parseInt(f[0], frame) || frame < std::numeric_limits<int>::min() || frame > std::numeric_limits<int>::max())
+      throw Error(where + ": the frame number '" + f[0] + "' is not an integer that fits 32 bits");
     Eigen::MatrixXd P = Eigen::MatrixXd::Constant(nm, 3, kNaN);
     for (int m = 0; m < nm; ++m) {
       double xyz[3];
@@ -175,6 +186,8 @@ Take readTakeTrc(const std::string& path, const TakeLoadOptions& options) {
         empty = false;
         if (!parseDouble(f[c], xyz[k]))
           throw Error(where + ": marker '" + take.markerNames[m] + "': '" + f[c] + "' is not a number");
+        if (!coordinateInRange(xyz[k]))
+          throw Error(where + ": marker '" + take.markerNames[m] + "': " + coordinateRangeMessage(xyz[k]));
         ++got;
       }
       if (got == 3) {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <unordered_map>
 
 #include "core/formats/maya_ascii.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 #include "core/util/text_file.h"
 
 namespace blendmap::core {
@@ -50,7 +52,7 @@ Take readTakeMaya(const std::string& path, const TakeLoadOptions& options) {
   return readTakeMaya(path, options, info);
 }
 
-Take readTakeMaya(const std::string& path, const TakeLoadOptions&, MayaTakeInfo& info) {
+Take readTakeMaya(const std::string& path, const TakeLoadOptions& options, MayaTakeInfo& info) {
   info = MayaTakeInfo{};
   MayaScene scene = parseMayaAscii(readTextFile(path, "take"), path);
   info.linearUnit = scene.units.linearUnit;
@@ -66,9 +68,6 @@ Take readTakeMaya(const std::string& path, const TakeLoadOptions&, MayaTakeInfo&
                   std::to_string(c.declared) + " keys but " + std::to_string(n) + " were given" +
                   (n < c.declared ? " (is the file truncated?)" : ""));
     for (long k = 0; k < n; ++k) {
-      if (!c.given[k])
-        throw Error(path + ":" + std::to_string(c.line) + ": curve '" + c.name + "': key " + std::to_string(k) +
-                    " is never given (is the file truncated?)");
       if (k > 0 && !(c.t[k] > c.t[k - 1]))
         throw Error(path + ":" + std::to_string(c.line) + ": curve '" + c.name +
                     "': key times must increase, but key " + std::to_string(k) + " at " + fmt(c.t[k]) + " follows " +
@@ -137,9 +136,11 @@ Take readTakeMaya(const std::string& path, const TakeLoadOptions&, MayaTakeInfo&
     step = sum / static_cast<double>(bestCount);
   }
   const double spanSteps = (tmax - tmin) / step;
-  if (spanSteps > kMayaMaxKeys)
-    throw Error(path + ": the keys span " + fmt(tmax - tmin) + " " + info.timeUnit + " at a spacing of " + fmt(step) +
-                ", more than ten million frames");
+  const std::string span =
+      "the keys (" + fmt(tmax - tmin) + " " + info.timeUnit + " at a spacing of " + fmt(step) + ")";
+  if (!(spanSteps + 1.0 <= static_cast<double>(options.limits.maxFrames)))  // also refuses NaN and infinity
+    checkFrameLimit(std::isfinite(spanSteps) && spanSteps < 9e18 ? static_cast<int64_t>(spanSteps) + 1 : INT64_MAX,
+                    options.limits, path, span);
   const long lastIndex = std::lround(spanSteps);
   if (lastIndex > 0 && std::abs(spanSteps - static_cast<double>(lastIndex)) < 1e-3)
     step = (tmax - tmin) / static_cast<double>(lastIndex);
@@ -161,6 +162,8 @@ Take readTakeMaya(const std::string& path, const TakeLoadOptions&, MayaTakeInfo&
   for (int t : markers) take.markerNames.push_back(nameCount[xf[t].name] > 1 ? xf[t].path.substr(1) : xf[t].name);
 
   const int nm = static_cast<int>(markers.size());
+  checkMemoryLimit(takeBytes(numFrames, nm), options.limits, path,
+                   "the take (" + std::to_string(numFrames) + " frames x " + std::to_string(nm) + " markers)");
   take.positions.assign(numFrames, Eigen::MatrixXd::Constant(nm, 3, kNaN));
   const double eps = 1e-6 * step;
   std::vector<char> has(numFrames);

@@ -52,8 +52,8 @@ struct MayaTakeInfo {
   std::vector<std::string> resampledMarkers;  ///< markers whose curves' keys were interpolated onto the grid
 };
 
-/// Reads a Maya ASCII scene's translate-animated transforms as a take. `options` is not consulted (the file
-/// always gives the frame rate); it is accepted so the reader fits the take-reader registry.
+/// Reads a Maya ASCII scene's translate-animated transforms as a take. Of `options` only the limits apply (the
+/// file always gives the frame rate): the key grid may span at most `limits.maxFrames` frames.
 Take readTakeMaya(const std::string& path, const TakeLoadOptions& options = {});
 /// Same, also reporting units and the time grid.
 Take readTakeMaya(const std::string& path, const TakeLoadOptions& options, MayaTakeInfo& info);

@@ -145,6 +145,7 @@ void PatchCostModel::unary(const FrameProjection& frame, float* out, int threads
 }
 
 PairFit<float> PatchCostModel::fit(const FrameProjection& frame, int feature, int label) const {
+  requireValidLabel(labels_, label, feature, -1);
   const float s = scale(frame, feature);
   if (s == 0.0f) return {0.0f, 0.0f, 0.0f};
   const Eigen::MatrixXf& G = gramOf(frame, feature);

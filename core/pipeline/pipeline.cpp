@@ -9,6 +9,7 @@
 #include "core/formats/take_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace blendmap::core {
 
@@ -31,6 +32,18 @@ class ProgressVisitor : public SolveVisitor {
   double from_, to_;
   std::string stage_;
 };
+
+// What a retarget holds besides the rig and take, per frame: the solution (labels and two weights per feature,
+// ~60 bytes of labels.csv text each), the curves (a double and ~10 bytes of text per pose), the report's per-frame
+// object (~1 kB); plus the unary cache up to its cap. An estimate to refuse hopeless jobs early, not an account.
+double retargetBytes(const Rig& rig, const Take& take, const RetargetJob& job) {
+  const double frames = take.numFrames(), features = take.numMarkers(), poses = rig.numPoses();
+  const double labels = poses * (poses - 1) / 2;
+  const double cache =
+      std::min(static_cast<double>(job.setup.unaryCacheBytes), frames * features * (labels * 4.0 + 64.0));
+  return frames * (features * 76.0 + poses * 18.0 + 1024.0) + cache;
+}
+
 }  // namespace
 
 std::vector<int> holdoutMarkers(int numMarkers, int k) {
@@ -91,6 +104,7 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
 
   progress(0.0, "loading rig");
   RigLoadOptions rigOptions;
+  rigOptions.limits = job.limits;
   rigOptions.progress = [&](int done, int total) {
     return !job.progress || job.progress(0.3 * done / total, "loading rig");
   };
@@ -98,17 +112,22 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   progress(0.3, "loading take");
   TakeLoadOptions takeOptions;
   takeOptions.fps = job.fps;
+  takeOptions.limits = job.limits;
   Take take = loadTake(job.takePath, takeOptions);
   MarkerMap map;
   if (!job.mapPath.empty()) map = readMarkerMap(job.mapPath, rig.numVertices());
   std::vector<int> vertices = resolveMarkerVertices(take, job.mapPath.empty() ? nullptr : &map, rig.numVertices());
   std::vector<Eigen::MatrixXd> truth;
   if (!job.truthPath.empty()) {
-    truth = readPc2(job.truthPath);
+    truth = readPc2(job.truthPath, nullptr, job.limits);
     checkTruth(truth, rig.numVertices(), take.numFrames(), job.truthPath);
   }
   result.timings.loadMs = msSince(tStart);
 
+  checkMemoryLimit(retargetBytes(rig, take, job), job.limits, job.takePath,
+                   "retargeting this take (" + std::to_string(take.numFrames()) + " frames x " +
+                       std::to_string(take.numMarkers()) + " markers on " + std::to_string(rig.numPoses()) +
+                       " poses: solution, labels.csv and report)");
   progress(0.35, "setting up");
   auto t0 = Clock::now();
   RetargetSetup setup = job.setup;

@@ -13,6 +13,7 @@
 #include "core/pipeline/evaluation.h"
 #include "core/pipeline/retarget_outputs.h"
 #include "core/retarget/retargeter.h"
+#include "core/util/limits.h"
 
 namespace blendmap::core {
 
@@ -23,6 +24,9 @@ struct RetargetJob {
   std::string truthPath;  ///< optional truth PC2 (dense RMS, jitter)
   std::string outDir;     ///< output folder (empty: solve and report only)
   double fps = 60.0;      ///< frame rate to assume when the take does not say
+  /// Frame span and memory bounds for the take, rig and truth and for the solution and outputs, checked before
+  /// each is allocated (util/limits.h; `--max-frames`, `--max-memory`).
+  ReadLimits limits;
   /// Hide every K-th marker (1-based K-th, 2K-th, ...) from the solve and report held-out marker RMS (0 = off).
   int holdout = 0;
   RetargetSetup setup;

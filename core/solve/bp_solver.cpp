@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -351,9 +352,16 @@ BpFrameStats BpSolver::solveFrame(const float* unary, const std::vector<int>& pr
       labelsOut[i] = simd::kernels().argminLabel(w.belief.data(), layout_.labelOfLane(), static_cast<int>(stride_));
     } else {
       layout_.scatter(w.belief.data(), w.h.data());
-      labelsOut[i] = static_cast<int>(std::min_element(w.h.begin(), w.h.end()) - w.h.begin());
+      const auto best = std::min_element(w.h.begin(), w.h.end());
+      // min_element over NaN returns the first element; the SIMD argmin returns "none". Both mean no label.
+      labelsOut[i] = std::isnan(*best) ? -1 : static_cast<int>(best - w.h.begin());
     }
   });
+  for (int i = 0; i < nf; ++i)
+    if (!labels_.valid(labelsOut[i])) {
+      resetMessages();  // NaN messages must not warm-start the next frame
+      requireValidLabel(labels_, labelsOut[i], i, frameIndex);
+    }
   return stats;
 }
 
@@ -361,7 +369,14 @@ void solveIndependent(const float* unary, int numFeatures, int numLabels, std::v
   labelsOut.resize(numFeatures);
   for (int i = 0; i < numFeatures; ++i) {
     const float* u = unary + static_cast<size_t>(i) * numLabels;
-    labelsOut[i] = static_cast<int>(std::min_element(u, u + numLabels) - u);
+    const float* best = std::min_element(u, u + numLabels);
+    labelsOut[i] = std::isnan(*best) ? -1 : static_cast<int>(best - u);
+    if (labelsOut[i] < 0 || labelsOut[i] >= numLabels) {
+      assert(!"solveIndependent: non-finite costs");
+      throw Error("internal: no valid pose set for feature " + std::to_string(i) +
+                  ": its costs are not finite. The take or rig probably holds an absurd value; please report this "
+                  "with the input files");
+    }
   }
 }
 

@@ -1,5 +1,7 @@
 #include "core/util/text_file.h"
 
+#include <sys/stat.h>
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -13,10 +15,24 @@
 
 namespace blendmap::core {
 
+void requireRegularFile(const std::string& path, const std::string& what) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    const int e = errno;
+    if (e == ENOENT || e == ENOTDIR) throw Error(path + ": " + what + " not found (check the path)");
+    if (e == ELOOP)
+      throw Error(path + ": cannot read the " + what +
+                  ": too many levels of symbolic links (a symlink that points at itself?)");
+    throw Error(path + ": cannot read the " + what + ": " + std::strerror(e));
+  }
+  if (S_ISDIR(st.st_mode)) throw Error(path + ": is a folder, expected a " + what + " file");
+  if (!S_ISREG(st.st_mode))
+    throw Error(path + ": is not a regular file (a FIFO, device or socket cannot be read as a " + what +
+                "); give a file");
+}
+
 std::string readTextFile(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(path + ": " + what + " not found (check the path)");
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, expected a " + what + " file");
+  requireRegularFile(path, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open " + what + ": " + std::strerror(errno));
   std::ostringstream ss;

@@ -7,8 +7,14 @@
 
 namespace blendmap::core {
 
-/// Reads a whole file. Throws Error naming the path and `what` ("rig manifest", "take", ...) when it cannot.
+/// Reads a whole file. Throws Error naming the path and `what` ("rig manifest", "take", ...) when it cannot, and
+/// refuses anything but a regular file (requireRegularFile).
 std::string readTextFile(const std::string& path, const std::string& what);
+
+/// Throws Error unless `path` names a regular file (or a symlink to one): a missing path, a folder, a symlink loop,
+/// a FIFO, a device or a socket. Checked without opening (opening a FIFO blocks until a writer appears, and a
+/// device such as /dev/zero never ends), so every reader calls this before it opens its input.
+void requireRegularFile(const std::string& path, const std::string& what);
 
 /// Splits one line on `sep`, trimming spaces and a trailing '\r' from each field. Quotes are honoured for CSV.
 std::vector<std::string> splitFields(std::string_view line, char sep = ',');

@@ -42,6 +42,10 @@ CommandResult runCommand(const std::string& command) {
   return r;
 }
 
+std::string cliPath() {
+  return BLENDMAP_CLI;
+}
+
 CommandResult runCli(const std::string& args) {
   return runCommand(std::string("'") + BLENDMAP_CLI + "' " + args);
 }

@@ -37,6 +37,8 @@ CommandResult runCli(const std::string& args);
 CommandResult runStudioWithoutDisplay(const std::string& args);
 /// Whether runStudioWithoutDisplay has a studio to run.
 bool haveStudio();
+/// Path of the built `blendmap` CLI (for commands that wrap it, e.g. in `unshare`).
+std::string cliPath();
 /// Runs any shell command, capturing stdout+stderr.
 CommandResult runCommand(const std::string& command);
 
