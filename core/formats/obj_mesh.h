@@ -2,7 +2,8 @@
 // Reading and writing Wavefront OBJ meshes (positions and polygon faces only).
 //
 // Reading goes through tinyobjloader; on top of it we check what tinyobjloader forgives, so a truncated or damaged
-// file is an error naming the file and line rather than a mesh with silently missing parts.
+// file is an error naming the file and line rather than a mesh with silently missing parts, and a vertex coordinate
+// that is not finite or outside the coordinate bound (util/limits.h) is refused naming its line.
 
 #include <Eigen/Core>
 #include <string>

@@ -23,7 +23,8 @@ struct Take {
   int markerIndex(const std::string& name) const;
   /// Fraction of (frame, marker) samples that are missing.
   double missingFraction() const;
-  /// Throws Error (naming the source) when the take is empty or inconsistent.
+  /// Throws Error (naming the source) when the take is empty or inconsistent, or a present sample has a coordinate
+  /// outside the coordinate bound (util/limits.h; the readers check this line by line already).
   void validate() const;
 };
 

@@ -1,8 +1,10 @@
 #include "core/solve/set_bp.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/util/error.h"
 
@@ -162,7 +164,17 @@ BpFrameStats SetBpSolver::solveFrame(const SetLabelSpace& space, const float* un
   chosen.resize(nf);
   for (int i = 0; i < nf; ++i) {
     beliefs(i, belief_.data());
-    chosen[i] = static_cast<int>(std::min_element(belief_.begin(), belief_.begin() + space.size(i)) - belief_.begin());
+    const auto best = std::min_element(belief_.begin(), belief_.begin() + space.size(i));
+    if (space.size(i) > 0 && std::isnan(*best)) {
+      // NaN beliefs (non-finite costs) would pick an arbitrary set: stop, as BpSolver does (model/label_set.h).
+      space_ = nullptr;
+      assert(!"SetBpSolver: non-finite beliefs");
+      throw Error("internal: no valid pose set for feature " + std::to_string(i) + " at frame index " +
+                  std::to_string(frameIndex) +
+                  ": its costs are not finite. The take or rig probably holds an absurd value; please report this "
+                  "with the input files");
+    }
+    chosen[i] = static_cast<int>(best - belief_.begin());
   }
   space_ = nullptr;
   return stats;

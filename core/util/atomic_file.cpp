@@ -24,6 +24,7 @@ namespace blendmap::core {
 namespace {
 constexpr const char* kSetPrefix = ".blendmap-set-";
 constexpr const char* kCurrent = ".blendmap-current";
+constexpr const char* kLinkPrefix = ".blendmap-link.tmp-";
 constexpr unsigned kRenameExchange = 2;  // RENAME_EXCHANGE of <linux/fs.h>
 
 std::string uniqueSuffix() {
@@ -136,7 +137,7 @@ void carryOver(const fs::path& from, const fs::path& to, const std::vector<std::
 
 /// Makes `link` a symlink to `target` atomically (a temporary link renamed over it).
 void replaceWithSymlink(const fs::path& link, const std::string& target) {
-  const fs::path tmp = link.parent_path() / (".blendmap-link.tmp-" + uniqueSuffix());
+  const fs::path tmp = link.parent_path() / (kLinkPrefix + uniqueSuffix());
   if (::symlink(target.c_str(), tmp.c_str()) != 0 || ::rename(tmp.c_str(), link.c_str()) != 0) {
     const int e = errno;
     ::unlink(tmp.c_str());
@@ -221,6 +222,10 @@ OutputStaging::OutputStaging(std::string outDir) : outDir_(std::move(outDir)) {
   if (versioned_) {
     const std::string current = readSymlink(out / kCurrent);
     removeUnlocked(out, [&](const std::string& n) { return n.rfind(kSetPrefix, 0) == 0 && n != current; });
+    // Temporary links of a run killed between creating and renaming one.
+    for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().filename().string().rfind(kLinkPrefix, 0) == 0 && fs::is_symlink(it->symlink_status()))
+        ::unlink(it->path().c_str());
     createStage((out / kSetPrefix).string());
   }
 }

@@ -43,8 +43,9 @@ inline bool wholeNumberIn(double v, int64_t lo, int64_t hi, int64_t& out) {
   if (!std::isfinite(v)) return false;
   const double r = std::round(v);
   if (std::abs(v - r) > 1e-6 * std::max(1.0, std::abs(r))) return false;
-  // The range test on doubles comes first: converting an out-of-range double is undefined behaviour.
-  if (!(r >= static_cast<double>(lo) && r <= static_cast<double>(hi))) return false;
+  // The range test on doubles comes first: converting an out-of-range double is undefined behaviour (and 2^63,
+  // what INT64_MAX becomes as a double, is out of range).
+  if (!(r >= static_cast<double>(lo) && r <= static_cast<double>(hi) && std::abs(r) < 9.2e18)) return false;
   out = static_cast<int64_t>(r);
   return out >= lo && out <= hi;
 }
