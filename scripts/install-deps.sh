@@ -8,6 +8,7 @@ packages=(
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0 libepoxy-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth ccache
+  clang libclang-rt-dev  # the sanitizer build and the fuzzers (issue 10): clang, ASan/UBSan/libFuzzer runtimes
 )
 
 missing=()

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# scripts/sanitize.sh [fuzz-seconds-per-target]
+#
+# The sanitizer half of the tests (issue 10): builds the whole test suite with clang, AddressSanitizer +
+# UndefinedBehaviorSanitizer at -O1 (NDEBUG, like the normal build, so the tests see the same code paths) into
+# ./build-asan and runs it, then runs every fuzzer for a short time (default 20 s each; 0 skips them) through
+# scripts/fuzz.sh. Undefined behaviour and leaks fail the test that hits them. Extra ctest arguments can be given in
+# $BLENDMAP_SANITIZE_CTEST_ARGS (e.g. "-R Fuzz").
+#
+# The studio's window tests (blendmap_studio_gui_tests) run only in the normal build: under xvfb the studio renders
+# with Mesa's llvmpipe, whose JIT and driver threads are not instrumented and take minutes per screenshot under
+# ASan; the studio's logic (blendmap_studio_tests) runs here.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+fuzz_seconds="${1:-20}"
+
+"$root/scripts/install-deps.sh"
+build="$root/build-asan"
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_BASEDIR="$root"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+  -DBLENDMAP_SANITIZE=ON -DBLENDMAP_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+ninja -C "$build" -j"$(nproc)"
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:symbolize=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# shellcheck disable=SC2086
+(cd "$build" && ctest --output-on-failure -j"$(nproc)" -E '^StudioGui\.' ${BLENDMAP_SANITIZE_CTEST_ARGS:-})
+
+if [ "$fuzz_seconds" -gt 0 ]; then
+  "$root/scripts/fuzz.sh" "$fuzz_seconds"
+fi
