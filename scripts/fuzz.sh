@@ -8,7 +8,8 @@
 #
 # A run does not stop at the first finding (libFuzzer's fork mode with -ignore_crashes): every crash, leak, timeout
 # and out-of-memory input is kept in build-fuzz/artifacts/<target>/. Prints per target the executions, the coverage
-# (libFuzzer's cov: edges and ft: features at the end) and the finding files. Exit status 1 when anything was found.
+# (libFuzzer's cov: edges and ft: features at its last status line) and the finding files. Targets run one per core
+# at a time ($BLENDMAP_FUZZ_JOBS sets how many). Exit status 1 when anything was found.
 # To keep a finding as a regression input: copy it into fuzz/regressions/<target>/ (the test suite runs it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -44,46 +45,55 @@ export TMPDIR="$scratch"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-symbolize=1:detect_leaks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
-found=0
-summary=()
-for t in "${targets[@]}"; do
-  exe="$build/fuzz/fuzz_$t"
-  if [ ! -x "$exe" ]; then
-    echo "fuzz.sh: no target $t (have: $(ls "$build"/fuzz | grep '^fuzz_' | sed 's/^fuzz_//' | tr '\n' ' '))" >&2
-    exit 2
-  fi
-  corpus="$build/corpus/$t"
-  artifacts="$build/artifacts/$t"
-  log="$build/logs/$t.log"
-  mkdir -p "$corpus" "$artifacts" "$(dirname "$log")"
+# One target: fuzz it, then write its summary line (and its new findings) to logs/<target>.summary.
+fuzz_one() {
+  local t="$1" exe="$build/fuzz/fuzz_$1" corpus="$build/corpus/$1" artifacts="$build/artifacts/$1"
+  local log="$build/logs/$1.log" before after last execs cov ft rate counts at new
+  mkdir -p "$corpus" "$artifacts" "$build/logs"
   before=$(find "$artifacts" -type f | wc -l)
-  echo "== fuzz_$t: ${seconds} s"
   # Fork mode (one worker) keeps fuzzing after a finding; the worker's own timeout and memory limits still apply.
-  set +e
   (cd "$build" && "$exe" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
-    -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 -print_final_stats=1 \
-    -artifact_prefix="$artifacts/" "$corpus" "$root/fuzz/corpus/$t") >"$log" 2>&1
-  set -e
-  # Fork mode's status lines: "#<execs>: cov: <edges> ft: <features> corp: <n> exec/s <n> oom/timeout/crash: a/b/c".
+    -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 \
+    -artifact_prefix="$artifacts/" "$corpus" "$root/fuzz/corpus/$t") >"$log" 2>&1 || true
+  # Fork mode's status lines (one per finished job; the last is the final state up to the last seconds):
+  # "#<execs>: cov: <edges> ft: <features> corp: <n> exec/s <n> oom/timeout/crash: <a>/<b>/<c> time: <s>s ...".
   last=$(grep -E '^#[0-9]+: cov: ' "$log" | tail -1 || true)
   execs=$(sed -nE 's/^#([0-9]+): .*/\1/p' <<<"$last")
   cov=$(sed -nE 's/.* cov: ([0-9]+) .*/\1/p' <<<"$last")
   ft=$(sed -nE 's/.* ft: ([0-9]+) .*/\1/p' <<<"$last")
   rate=$(sed -nE 's/.* exec\/s:? ([0-9]+) .*/\1/p' <<<"$last")
-  ooms=$(sed -nE 's/.* oom\/timeout\/crash: ([0-9]+\/[0-9]+\/[0-9]+).*/\1/p' <<<"$last")
+  counts=$(sed -nE 's/.* oom\/timeout\/crash: ([0-9]+\/[0-9]+\/[0-9]+).*/\1/p' <<<"$last")
+  at=$(sed -nE 's/.* time: ([0-9]+)s.*/\1/p' <<<"$last")
   after=$(find "$artifacts" -type f | wc -l)
   new=$((after - before))
-  line=$(printf '%-14s execs %9s  cov %5s  ft %6s  exec/s %6s  oom/timeout/crash %s  new findings %d' "$t" \
-    "${execs:-?}" "${cov:-?}" "${ft:-?}" "${rate:-?}" "${ooms:-0/0/0}" "$new")
-  echo "$line"
-  summary+=("$line")
-  if [ "$new" -gt 0 ]; then
-    found=1
-    ls -t "$artifacts" | head -n "$new" | sed "s|^|    $artifacts/|"
+  {
+    printf '%-14s execs %9s  cov %5s  ft %6s  exec/s %5s  (at %4ss)  oom/timeout/crash %-7s  new findings %d\n' "$t" \
+      "${execs:-?}" "${cov:-?}" "${ft:-?}" "${rate:-?}" "${at:-?}" "${counts:-0/0/0}" "$new"
+    if [ "$new" -gt 0 ]; then ls -t "$artifacts" | head -n "$new" | sed "s|^|    $artifacts/|" || true; fi
+  } >"$build/logs/$t.summary"
+  cat "$build/logs/$t.summary"
+}
+
+for t in "${targets[@]}"; do
+  if [ ! -x "$build/fuzz/fuzz_$t" ]; then
+    echo "fuzz.sh: no target $t (have: $(ls "$build"/fuzz | grep '^fuzz_' | sed 's/^fuzz_//' | tr '\n' ' '))" >&2
+    exit 2
   fi
 done
+# Targets run $BLENDMAP_FUZZ_JOBS at a time (default: one per core), each for the full time.
+jobs_max="${BLENDMAP_FUZZ_JOBS:-$(nproc)}"
+echo "fuzz.sh: ${#targets[@]} targets, ${seconds} s each, ${jobs_max} at a time"
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
+  fuzz_one "$t" &
+done
+wait
 
 echo
 echo "Summary (${seconds} s per target; logs in $build/logs, findings in $build/artifacts):"
-printf '%s\n' "${summary[@]}"
+found=0
+for t in "${targets[@]}"; do
+  cat "$build/logs/$t.summary"
+  if ! grep -q 'new findings 0$' "$build/logs/$t.summary"; then found=1; fi
+done
 exit "$found"

@@ -7,9 +7,9 @@
 # scripts/fuzz.sh. Undefined behaviour and leaks fail the test that hits them. Extra ctest arguments can be given in
 # $BLENDMAP_SANITIZE_CTEST_ARGS (e.g. "-R Fuzz").
 #
-# The studio's window tests (blendmap_studio_gui_tests) run only in the normal build: under xvfb the studio renders
-# with Mesa's llvmpipe, whose JIT and driver threads are not instrumented and take minutes per screenshot under
-# ASan; the studio's logic (blendmap_studio_tests) runs here.
+# The studio's window tests (StudioGui.*, the real window under xvfb-run and Mesa's llvmpipe) run with leak detection
+# off: Mesa's driver, loaded and unloaded at run time, leaves allocations LeakSanitizer reports against an unknown
+# module (not ours, and not suppressible by name); ASan and UBSan still check the studio's own code on that path.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 fuzz_seconds="${1:-20}"
@@ -28,9 +28,14 @@ ninja -C "$build" -j"$(nproc)"
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:symbolize=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# Every part runs even when an earlier one fails; the exit status says whether all passed.
+status=0
 # shellcheck disable=SC2086
-(cd "$build" && ctest --output-on-failure -j"$(nproc)" -E '^StudioGui\.' ${BLENDMAP_SANITIZE_CTEST_ARGS:-})
-
+(cd "$build" && ctest --output-on-failure -j"$(nproc)" -E '^StudioGui\.' ${BLENDMAP_SANITIZE_CTEST_ARGS:-}) || status=1
+# shellcheck disable=SC2086
+(cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -R '^StudioGui\.' \
+  ${BLENDMAP_SANITIZE_CTEST_ARGS:-}) || status=1
 if [ "$fuzz_seconds" -gt 0 ]; then
-  "$root/scripts/fuzz.sh" "$fuzz_seconds"
+  "$root/scripts/fuzz.sh" "$fuzz_seconds" || status=1
 fi
+exit "$status"

@@ -136,7 +136,13 @@ SynthResult synthesize(const Rig& rig, const Eigen::MatrixXd& weights, const Syn
     Eigen::MatrixXd P(nm, 3);
     for (int m = 0; m < nm; ++m) {
       Eigen::Vector3d x = r.truth[f].row(vertices[m]).transpose();
-      if (o.noise > 0) x += o.noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+      if (o.noise > 0) {
+        // Drawn z, y, x: the order GCC evaluated the three constructor arguments this used to be in (that order is
+        // unspecified, clang goes left to right), so a seed gives the same take with every compiler and the worked
+        // example's reference outputs stay as they were.
+        const double nz = rng.normal(), ny = rng.normal(), nx = rng.normal();
+        x += o.noise * Eigen::Vector3d(nx, ny, nz);
+      }
       x = head * x;
       P.row(m) = (o.unitScale * (x + offset)).transpose();
       if (o.occlusion > 0 && f > 0 && rng.uniform() < o.occlusion)
