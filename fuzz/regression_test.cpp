@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,25 +41,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Inputs that still fail on main, awaiting the reader fixes of issue 10 (branch "hostile", wip/hostile.* on main).
-// They run under DISABLED_AwaitingFix/... (--gtest_also_run_disabled_tests); delete a line when its fix lands.
-// What each does today (normal build unless said):
-const std::set<std::string> kAwaitingFix = {
-    "take_csv/coordinate_1e20.csv",            // SEGV in LabelSet::poseA (BP's "none" label, item 1)
-    "take_trc/coordinate_1e20.trc",            // same
-    "take_maya/coordinate_1e20.ma",            // same
-    "take_c3d/coordinate_1e20.c3d",            // same
-    "take_c3d/fuzzed_absurd_coordinate.c3d",   // same (found by fuzz_take_c3d)
-    "take_c3d/point_used_float_2pow62.c3d",    // SIGFPE: the frame size wraps to 0 (item 2)
-    "pc2/header_2pow31_minus1.pc2",            // std::bad_alloc; UBSan: signed overflow in the size check (item 3)
-    "pc2/fuzzed_header_product_overflow.pc2",  // same (found by fuzz_pc2)
-    "livelink/jump_99_hours.csv",              // std::bad_alloc past the 2 GB cap (item 4)
-    "livelink/jump_9999_hours.csv",            // UBSan: double -> int out of range (passes by luck without it)
-    "landmark_json/vertex_1e20.json",          // UBSan: double -> int out of range (item 5)
-    "take_csv/frames_0_and_9999999.csv",       // std::bad_alloc past the 2 GB cap after ~30 s (item 6)
-    "rig_folder/self_symlink.txt",             // std::filesystem::filesystem_error (item 7)
-};
-
 struct Input {
   std::string target;
   std::string path;
@@ -76,7 +56,7 @@ struct Input {
   return 0;
 }();
 
-std::vector<Input> inputs(bool awaitingFix) {
+std::vector<Input> inputs() {
   std::vector<Input> out;
   for (const char* kind : {"regressions", "corpus"}) {
     for (const FuzzTarget& t : fuzzTargets()) {
@@ -88,8 +68,6 @@ std::vector<Input> inputs(bool awaitingFix) {
         if (e.is_regular_file()) files.push_back(e.path());
       std::sort(files.begin(), files.end());
       for (const fs::path& f : files) {
-        const std::string key = std::string(t.name) + "/" + f.filename().string();
-        if ((kAwaitingFix.count(key) > 0) != awaitingFix) continue;
         std::string name = std::string(kind == std::string("corpus") ? "seed" : "regression") + "_" + t.name + "_" +
                            f.filename().string();
         for (char& c : name)
@@ -134,8 +112,7 @@ std::string inputName(const ::testing::TestParamInfo<Input>& info) {
   return info.param.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Kept, FuzzInput, ::testing::ValuesIn(inputs(false)), inputName);
-INSTANTIATE_TEST_SUITE_P(DISABLED_AwaitingFix, FuzzInput, ::testing::ValuesIn(inputs(true)), inputName);
+INSTANTIATE_TEST_SUITE_P(Kept, FuzzInput, ::testing::ValuesIn(inputs()), inputName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(FuzzInput);
 
 TEST(FuzzInputs, EveryTargetHasSeeds) {
