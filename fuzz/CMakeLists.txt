@@ -8,10 +8,10 @@
 
 set(FUZZ_CHECK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_checks.cpp
     # The preset target reads a preset exactly as `blendmap retarget --preset` does.
-    ${BLENDMAP_ROOT}/app/cli/args.cpp ${BLENDMAP_ROOT}/app/cli/solve_options.cpp)
+    ${BLENDMAP_ROOT}/app/cli/solve_options.cpp)
 add_library(blendmap_fuzz_checks STATIC ${FUZZ_CHECK_SOURCES})
 target_include_directories(blendmap_fuzz_checks PUBLIC ${BLENDMAP_ROOT})
-target_link_libraries(blendmap_fuzz_checks PUBLIC blendmap::core)
+target_link_libraries(blendmap_fuzz_checks PUBLIC blendmap::core blendmap::options)
 if(BLENDMAP_BUILD_STUDIO)
   # Sessions are read by the studio's logic library (no window or GL context needed).
   target_link_libraries(blendmap_fuzz_checks PUBLIC blendmap::studio_logic)
@@ -32,7 +32,7 @@ if(BLENDMAP_BUILD_TESTS)
   gtest_discover_tests(blendmap_fuzz_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
   add_executable(blendmap-fuzz-inputs ${CMAKE_CURRENT_SOURCE_DIR}/make_inputs.cpp)
-  target_link_libraries(blendmap-fuzz-inputs PRIVATE blendmap_fuzz_checks)
+  target_link_libraries(blendmap-fuzz-inputs PRIVATE blendmap_fuzz_checks blendmap_test_support)
   target_compile_definitions(blendmap-fuzz-inputs PRIVATE BLENDMAP_SOURCE_DIR="${BLENDMAP_ROOT}")
 endif()
 

@@ -10,8 +10,11 @@
 #include <memory>
 #include <system_error>
 
-#include "app/cli/args.h"
+#include <CLI/CLI.hpp>
+
 #include "app/cli/solve_options.h"
+#include "app/options/command_line.h"
+#include "app/options/option_spec.h"
 #include "core/align/map_fit.h"
 #include "core/formats/livelink.h"
 #include "core/formats/marker_map.h"
@@ -291,15 +294,18 @@ void checkMapCsv(std::string_view data) {
 void checkPreset(std::string_view data) {
   const std::string path = inputFile(data, "json");
   // Exactly what `blendmap retarget --preset <file>` declares and reads.
-  app::Args a("retarget", "fuzz", "fuzz");
-  a.option("rig", "PATH", "").option("take", "PATH", "").option("map", "PATH", "").option("truth", "PATH", "");
-  a.option("out", "DIR", "").option("quiet", "", "");
-  app::declareSolveOptions(a);
-  std::string argv0 = "blendmap", argv1 = "retarget", flag = "--preset", value = path;
-  char* argv[] = {argv0.data(), argv1.data(), flag.data(), value.data(), nullptr};
-  a.parse(4, argv, 2);
+  CLI::App a("fuzz", "blendmap retarget");
   core::RetargetJob job;
-  app::readSolveOptions(a, job);
+  std::string paths[5];  // declared so a preset naming them parses as in `retarget`; the fuzz solve ignores them
+  int k = 0;
+  for (const char* name : {"rig", "take", "map", "truth", "out"})
+    app::options::add(a, app::options::TextOption{name, "PATH", ""}, paths[k++]);
+  bool quiet = false;
+  app::options::add(a, app::options::FlagOption{"quiet", ""}, quiet);
+  app::SolveOptionValues values;
+  app::declareSolveOptions(a, values);
+  app::options::parseCommandLine(a, {"--preset", path});
+  app::readSolveOptions(a, values, job);
   if (job.holdout > 0) job.setup.excludedMarkers = core::holdoutMarkers(smallTake().numMarkers(), job.holdout);
   solveShort(smallRig(), smallTake(), lattice(), job.setup, job.params);
 }

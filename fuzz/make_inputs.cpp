@@ -26,6 +26,7 @@
 #include "core/formats/take_io.h"
 #include "core/util/error.h"
 #include "fuzz/fuzz_checks.h"
+#include "support/c3d_writer.h"
 #ifdef BLENDMAP_FUZZ_HAS_STUDIO
 #include "app/studio/session.h"
 #endif
@@ -82,6 +83,33 @@ core::Take makeTake(int markers, int frames, double absurd = 0.0) {
   return t;
 }
 
+// A coordinate the writers accept, written where a regression needs 1e20 and then replaced in the file's bytes:
+// as text (CSV, TRC, Maya ASCII print it as "4321.5") or as a little-endian float (C3D, Intel float storage).
+constexpr double kStandIn = 4321.5;
+constexpr const char* kAbsurdFixed = "100000000000000000000.000000";  // 1e20 as "%f" prints it
+
+// `absurd` is 1e20 as the format's writer would print it.
+std::string withAbsurdText(std::string text, const std::string& absurd) {
+  const std::string from = "4321.5";
+  const size_t at = text.find(from);
+  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos)
+    throw core::Error("make_inputs: the stand-in coordinate is not written exactly once");
+  size_t end = at + from.size();
+  while (end < text.size() && text[end] == '0') ++end;  // "%f" pads it to 4321.500000
+  return text.replace(at, end - at, absurd);
+}
+
+std::string withAbsurdFloat(std::string bytes) {
+  const float from = static_cast<float>(kStandIn), to = 1e20f;
+  char f[4], t[4];
+  std::memcpy(f, &from, 4);
+  std::memcpy(t, &to, 4);
+  const size_t at = bytes.find(std::string(f, 4));
+  if (at == std::string::npos || bytes.find(std::string(f, 4), at + 1) != std::string::npos)
+    throw core::Error("make_inputs: the stand-in coordinate is not written exactly once");
+  return bytes.replace(at, 4, std::string(t, 4));
+}
+
 std::string takeCsv(const core::Take& t) {
   return core::takeCsvText(t);
 }
@@ -91,8 +119,8 @@ std::string takeTrc(const core::Take& t) {
   return slurp(gWork / "take.trc");
 }
 
-std::string takeC3d(const core::Take& t, const core::C3dWriteOptions& o = {}) {
-  core::writeTakeC3d(t, "take.c3d", o);
+std::string takeC3d(const core::Take& t, const test::C3dWriteOptions& o = {}) {
+  test::writeTakeC3d(t, "take.c3d", o);
   return slurp(gWork / "take.c3d");
 }
 
@@ -304,7 +332,7 @@ void seeds() {
   seed("take_maya", "names_mm_ntsc.ma", takeMaya(makeTake(3, 3), false, "millimeter", "ntsc"));
   seed("take_maya", "two_markers.ma", twoMarkerScene());
   {
-    core::C3dWriteOptions o;
+    test::C3dWriteOptions o;
     seed("take_c3d", "intel_float.c3d", takeC3d(take, o));
     o.storage = core::C3dStorage::Integer;
     o.analogChannels = 2;
@@ -366,11 +394,14 @@ void seeds() {
 
 void regressions() {
   // 1. One coordinate of 1e20 in each take format: accepted, it crashed the default BP solve.
-  const core::Take absurd = makeTake(16, 4, 1e20);
-  regression("take_csv", "coordinate_1e20.csv", takeCsv(absurd));
-  regression("take_trc", "coordinate_1e20.trc", takeTrc(absurd));
-  regression("take_maya", "coordinate_1e20.ma", takeMaya(makeTake(8, 4, 1e20)));
-  regression("take_c3d", "coordinate_1e20.c3d", takeC3d(absurd));
+  // The writers refuse such a take (Take::validate), so the files are written with a stand-in and patched.
+  const core::Take absurd = makeTake(16, 4, kStandIn);
+  regression("take_csv", "coordinate_1e20.csv", withAbsurdText(takeCsv(absurd), kAbsurdFixed));
+  regression("take_trc", "coordinate_1e20.trc", withAbsurdText(takeTrc(absurd), kAbsurdFixed));
+  regression("take_maya", "coordinate_1e20.ma", withAbsurdText(takeMaya(makeTake(8, 4, kStandIn)), "1e+20"));
+  test::C3dWriteOptions absurdScale;
+  absurdScale.scale = 1e20 / 32000;  // what the writer derives from the largest coordinate
+  regression("take_c3d", "coordinate_1e20.c3d", withAbsurdFloat(takeC3d(absurd, absurdScale)));
   // 2. POINT:USED stored as a float of 2^62: the frame size wrapped to 0 (SIGFPE).
   regression("take_c3d", "point_used_float_2pow62.c3d", c3dWithFloatUsed(4.611686018427387904e18f));
   // 3. PC2 points = samples = 2^31 - 1: a signed product overflowed past the size check (51 GB asked for).
