@@ -74,7 +74,11 @@ int runDemo(const std::vector<std::string>& args) {
 
   core::RetargetSetup setup = job.setup;
   for (int m : core::holdoutMarkers(scene.take.numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
-  core::Retargeter retargeter(scene.rig, scene.take, scene.markerVertices, setup);
+  // The rig and take move into the Retargeter (shared, read-only from here on).
+  core::Retargeter retargeter(std::make_shared<const core::Rig>(std::move(scene.rig)),
+                              std::make_shared<const core::Take>(std::move(scene.take)), scene.markerVertices, setup);
+  const core::Rig& rig = retargeter.rig();
+  const core::Take& take = retargeter.take();
   retargeter.precompute();
   const double unaryMs = retargeter.unaryMsTotal();
 
@@ -97,9 +101,9 @@ int runDemo(const std::vector<std::string>& args) {
   }
 
   if (!quiet) {
-    std::cout << "  rig   " << scene.rig.numVertices() << " vertices, " << scene.rig.numPoses() << " poses, "
+    std::cout << "  rig   " << rig.numVertices() << " vertices, " << rig.numPoses() << " poses, "
               << retargeter.labels().size() << " pose sets\n";
-    std::cout << "  take  " << scene.take.numFrames() << " frames at 60 fps, " << scene.take.numMarkers()
+    std::cout << "  take  " << take.numFrames() << " frames at 60 fps, " << take.numMarkers()
               << " markers (mm, head motion, 0.2 mm noise, 1% occlusion)\n";
     std::cout << "  k_s = " << job.params.ks << ", k_t = " << job.params.kt << "\n\n";
     std::cout << "  solver        flips   edge disc.  poses/frame  dense RMS/do-nothing  jitter  ms/frame\n";

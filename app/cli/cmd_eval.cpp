@@ -80,7 +80,8 @@ int runEval(const std::vector<std::string>& args) {
     return false;
   };
 
-  const core::Rig rig = core::loadRig(rigPath);
+  const auto sharedRig = std::make_shared<const core::Rig>(core::loadRig(rigPath));
+  const core::Rig& rig = *sharedRig;
   std::vector<EvalTake> takes;
   if (!livelink.empty()) {
     if (want("ict")) takes.push_back(ictLiveLinkTake(rig, livelink));
@@ -107,13 +108,13 @@ int runEval(const std::vector<std::string>& args) {
     const bool figures = !noFigures;
     const int first = 0, last = rig.numVertices() > 9408 ? 9408 : rig.numVertices() - 1;  // ICT-FaceKit: face area
     for (const auto& v : variants) {
-      EvalRun r = runEvalVariant(rig, t, v, [&](const core::Retargeter& rt, const core::TakeSolution& sol) {
+      EvalRun r = runEvalVariant(sharedRig, t, v, [&](const core::Retargeter& rt, const core::TakeSolution& sol) {
         if (!figures) return;
         const int frame = expressiveFrame(rt);
         renderFrame = frame;
         panels.push_back(
             {v.name, renderPoseSets(rt, sol, frame, first, last,
-                                    v.name + " (frame " + std::to_string(t.take.frameNumbers[frame]) + ")")});
+                                    v.name + " (frame " + std::to_string(t.take->frameNumbers[frame]) + ")")});
       });
       if (!quiet) {
         std::cout << t.name << "  " << v.name << ": ";
@@ -155,7 +156,7 @@ int runEval(const std::vector<std::string>& args) {
         Image face = renderFace(rig, t.truth[renderFrame], {}, {}, view, rig.neutral);
         Image panel(face.width(), face.height() + 30);
         panel.paste(face, 0, 30);
-        panel.text(4, 4, "truth (frame " + std::to_string(t.take.frameNumbers[renderFrame]) + ")", {0, 0, 0});
+        panel.text(4, 4, "truth (frame " + std::to_string(t.take->frameNumbers[renderFrame]) + ")", {0, 0, 0});
         panels.push_back({"truth", panel});
         featured.push_back("truth");
       }

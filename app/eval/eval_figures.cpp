@@ -38,12 +38,13 @@ Image renderPoseSets(const core::Retargeter& r, const core::TakeSolution& sol, i
                      const std::string& caption) {
   const core::Rig& rig = r.rig();
   const core::FrameSolution& fs = sol.frames[frame];
+  const core::PoseSetFrame* sets = std::get_if<core::PoseSetFrame>(&fs);
   std::vector<uint64_t> mask(r.numFeatures());
   for (int i = 0; i < r.numFeatures(); ++i) {
-    if (!fs.sets.empty()) {
-      mask[i] = fs.sets.mask(i);
+    if (sets && !sets->sets.empty()) {
+      mask[i] = sets->sets.mask(i);
     } else {
-      const int l = fs.weights.labels[i];
+      const int l = fs.pairs().labels[i];
       mask[i] = (uint64_t(1) << r.labels().poseA(l)) | (uint64_t(1) << r.labels().poseB(l));
     }
   }
@@ -141,7 +142,7 @@ std::vector<std::string> writeTakeFigures(const EvalTake& take, const std::vecto
       s.thickness = 1.2;
       const std::vector<double>& y = take.truth.empty() ? r->frameHeldout : r->metrics.frameDenseRms;
       for (size_t f = 0; f < y.size(); ++f)
-        s.x.push_back(static_cast<double>(take.take.frameNumbers[f])), s.y.push_back(y[f]);
+        s.x.push_back(static_cast<double>(take.take->frameNumbers[f])), s.y.push_back(y[f]);
       p.series.push_back(std::move(s));
     }
     const std::string name = take.name + "_over_time.png";

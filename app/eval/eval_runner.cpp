@@ -25,16 +25,18 @@ core::RetargetJob parseVariantOptions(const std::string& options) {
   return job;
 }
 
-EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& t, const EvalVariant& v, const EvalInspect& inspect) {
+EvalRun runEvalVariant(const std::shared_ptr<const core::Rig>& rigPtr, const EvalTake& t, const EvalVariant& v,
+                       const EvalInspect& inspect) {
   EvalRun run;
   run.variant = v;
   run.take = t.name;
+  const core::Rig& rig = *rigPtr;
   try {
     core::RetargetJob job = parseVariantOptions(t.baseOptions + " " + v.options);
     core::RetargetSetup setup = job.setup;
-    for (int m : core::holdoutMarkers(t.take.numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
+    for (int m : core::holdoutMarkers(t.take->numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
     setup.threads = 2;
-    core::Retargeter r(rig, t.take, t.vertices, setup);
+    core::Retargeter r(rigPtr, t.take, t.vertices, setup);
     if (job.params.solver != core::SolverKind::Global) r.precompute();
     const int nf = r.numFrames();
     run.unaryMsPerFrame = r.unaryMsTotal() / std::max(1, nf);
@@ -42,7 +44,7 @@ EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& t, const EvalVarian
     r.solve(job.params, sol);
     run.solveMsPerFrame = sol.solveMs / std::max(1, nf);
     run.labels = job.params.solver != core::SolverKind::Global;
-    std::vector<bool> heldOut(t.take.numMarkers(), false);
+    std::vector<bool> heldOut(t.take->numMarkers(), false);
     for (int m : setup.excludedMarkers) heldOut[m] = true;
     run.frameHeldout.assign(nf, std::nan(""));
     double nothingSq = 0.0;
@@ -52,7 +54,7 @@ EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& t, const EvalVarian
           const Eigen::MatrixXd target = r.targetPositions(f);
           double sq = 0.0;
           int n = 0;
-          for (int m = 0; m < t.take.numMarkers(); ++m) {
+          for (int m = 0; m < t.take->numMarkers(); ++m) {
             if (!heldOut[m] || std::isnan(target(m, 0))) continue;
             sq += (mesh.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();
             nothingSq += (rig.neutral.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,12 @@ namespace blendmap::app {
 
 /// A take to evaluate on, with what every variant gets on it.
 struct EvalTake {
-  std::string name;   ///< file-name friendly, e.g. "ict_livelink"
-  std::string title;  ///< for tables, e.g. "ICT-FaceKit + Live Link (synthetic markers, truth)"
-  core::Take take;
-  std::vector<int> vertices;           ///< rig vertex of each take marker
-  std::vector<Eigen::MatrixXd> truth;  ///< per frame truth mesh, or empty
-  std::string baseOptions;             ///< retarget options applied before the variant's (e.g. "--holdout 5")
+  std::string name;                        ///< file-name friendly, e.g. "ict_livelink"
+  std::string title;                       ///< for tables, e.g. "ICT-FaceKit + Live Link (synthetic markers, truth)"
+  std::shared_ptr<const core::Take> take;  ///< shared by every variant's Retargeter
+  std::vector<int> vertices;               ///< rig vertex of each take marker
+  std::vector<Eigen::MatrixXd> truth;      ///< per frame truth mesh, or empty
+  std::string baseOptions;                 ///< retarget options applied before the variant's (e.g. "--holdout 5")
 };
 
 /// One configuration: a name, the family it belongs to in plots, and its retarget options.
@@ -53,7 +54,7 @@ using EvalInspect = std::function<void(const core::Retargeter&, const core::Take
 core::RetargetJob parseVariantOptions(const std::string& options);
 
 /// Solves one variant on one take. Errors are caught into EvalRun::error.
-EvalRun runEvalVariant(const core::Rig& rig, const EvalTake& take, const EvalVariant& variant,
+EvalRun runEvalVariant(const std::shared_ptr<const core::Rig>& rig, const EvalTake& take, const EvalVariant& variant,
                        const EvalInspect& inspect = {});
 
 }  // namespace blendmap::app

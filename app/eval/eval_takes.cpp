@@ -27,7 +27,7 @@ EvalTake ictLiveLinkTake(const core::Rig& rig, const std::string& liveLinkCsv, i
   t.title = holdout > 0 ? "ICT-FaceKit + Live Link, every " + std::to_string(holdout) + "th marker held out"
                         : "ICT-FaceKit + Live Link (100 synthetic markers, ground truth)";
   t.vertices = core::resolveMarkerVertices(s.take, &s.map, rig.numVertices());
-  t.take = std::move(s.take);
+  t.take = std::make_shared<const core::Take>(std::move(s.take));
   t.truth = std::move(s.truth);
   if (holdout > 0) t.baseOptions = "--holdout " + std::to_string(holdout);
   return t;
@@ -53,7 +53,7 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
   }
   const core::MarkerMap map = core::readMarkerMap(mapPath, rig.numVertices());
   t.vertices = core::resolveMarkerVertices(take, &map, rig.numVertices());
-  t.take = std::move(take);
+  t.take = std::make_shared<const core::Take>(std::move(take));
   t.baseOptions = "--displacement take --holdout " + std::to_string(holdout);
   if (!stable.empty()) t.baseOptions += " --stable " + stable;
   return t;
@@ -64,13 +64,13 @@ EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::
   EvalTake t;
   t.name = "take";
   t.title = takePath;
-  t.take = core::loadTake(takePath);
+  t.take = std::make_shared<const core::Take>(core::loadTake(takePath));
   core::MarkerMap map;
   if (!mapPath.empty()) map = core::readMarkerMap(mapPath, rig.numVertices());
-  t.vertices = core::resolveMarkerVertices(t.take, mapPath.empty() ? nullptr : &map, rig.numVertices());
+  t.vertices = core::resolveMarkerVertices(*t.take, mapPath.empty() ? nullptr : &map, rig.numVertices());
   if (!truthPath.empty()) {
     t.truth = core::readPc2(truthPath);
-    core::checkTruth(t.truth, rig.numVertices(), t.take.numFrames(), truthPath);
+    core::checkTruth(t.truth, rig.numVertices(), t.take->numFrames(), truthPath);
   }
   t.baseOptions = baseOptions;
   return t;

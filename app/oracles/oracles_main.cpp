@@ -45,7 +45,8 @@ double denseRatio(const Rig& rig, const Retargeter& r, const SynthResult& s,
 
 int main(int argc, char** argv) try {
   const std::string data = argc > 1 ? argv[1] : "../shared/data";
-  Rig rig = loadRig(data + "/ict-facekit");
+  const auto sharedRig = std::make_shared<const Rig>(loadRig(data + "/ict-facekit"));
+  const Rig& rig = *sharedRig;
   const CurveBinding binding = bindLiveLink(readLiveLinkCsv(data + "/livelink/take_60fps.csv", 60.0), rig);
   SynthOptions o;
   o.markers = 100;
@@ -56,7 +57,7 @@ int main(int argc, char** argv) try {
   o.unitScale = 10.0;
   o.seed = 1;
   const SynthResult s = synthesize(rig, binding.weights, o);
-  Retargeter r(rig, s.take, s.map.vertices, RetargetSetup{});
+  Retargeter r(sharedRig, std::make_shared<const Take>(s.take), s.map.vertices, RetargetSetup{});
   const int nf = r.numFrames(), F = r.numFeatures(), P = rig.numPoses();
 
   GlobalSolver global(rig, r.featureVertices(), r.costs().sigma2());

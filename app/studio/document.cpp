@@ -17,6 +17,17 @@
 
 namespace blendmap::studio {
 
+namespace {
+template <class T>
+const T& nonNull(const std::shared_ptr<const T>& p) {
+  if (!p) throw core::Error("internal: a document needs a rig and a take");
+  return *p;
+}
+}  // namespace
+
+Document::Document(std::shared_ptr<const core::Rig> r, std::shared_ptr<const core::Take> t)
+    : sharedRig(std::move(r)), sharedTake(std::move(t)), rig(nonNull(sharedRig)), take(nonNull(sharedTake)) {}
+
 std::string DocumentSource::displayName() const {
   if (demo) return "embedded default";
   return std::filesystem::path(take).filename().string();
@@ -79,7 +90,8 @@ void prepareDocument(Document& d, const core::RetargetSetup& setup,
   for (const auto& [marker, vertex] : d.source.mapEdits) core::setMarkerVertex(d.map, marker, vertex, nv);
   d.markerVertices = editedMarkerVertices(d.take, d.fileMarkerVertices, d.source.mapEdits);
   report(0.7, "building the feature graph and blending weights");
-  d.retargeter = std::make_unique<core::Retargeter>(d.rig, d.take, d.markerVertices, d.source.applyTo(setup));
+  d.retargeter =
+      std::make_unique<core::Retargeter>(d.sharedRig, d.sharedTake, d.markerVertices, d.source.applyTo(setup));
   report(0.95, "preparing the viewport");
   d.owner.resize(nv);
   for (int v = 0; v < nv; ++v) d.owner[v] = d.retargeter->blender().dominantFeature(v);
@@ -120,13 +132,12 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
   auto report = [&](double x, const std::string& stage) {
     if (progress && !progress(x, stage)) throw core::Cancelled();
   };
-  auto doc = std::make_unique<Document>();
-  doc->source = source;
+  std::unique_ptr<Document> doc;
   if (source.demo) {
     report(0.0, "generating the embedded default");
     core::DemoScene scene = core::makeDemoScene();
-    doc->rig = std::move(scene.rig);
-    doc->take = std::move(scene.take);
+    doc = std::make_unique<Document>(std::make_shared<const core::Rig>(std::move(scene.rig)),
+                                     std::make_shared<const core::Take>(std::move(scene.take)));
     doc->map = std::move(scene.map);
     doc->fileMarkerVertices = std::move(scene.markerVertices);
     doc->truth = std::move(scene.truth);
@@ -140,11 +151,12 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
     ro.progress = [&](int done, int total) {
       return !progress || progress(0.6 * done / std::max(1, total), "loading rig");
     };
-    doc->rig = core::loadRig(source.rig, ro);
+    auto rig = std::make_shared<const core::Rig>(core::loadRig(source.rig, ro));
     report(0.6, "loading take");
     core::TakeLoadOptions to;
     to.fps = source.fps;
-    doc->take = core::loadTake(source.take, to);
+    doc =
+        std::make_unique<Document>(std::move(rig), std::make_shared<const core::Take>(core::loadTake(source.take, to)));
     if (!source.map.empty()) doc->map = core::readMarkerMap(source.map, doc->rig.numVertices());
     doc->fileMarkerVertices =
         core::resolveMarkerVertices(doc->take, source.map.empty() ? nullptr : &doc->map, doc->rig.numVertices());
@@ -154,6 +166,7 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
       core::checkTruth(doc->truth, doc->rig.numVertices(), doc->take.numFrames(), source.truth);
     }
   }
+  doc->source = source;
   prepareDocument(*doc, setup, report);
   prepareGeometry(*doc);
   doc->loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -167,15 +180,12 @@ std::unique_ptr<Document> rebuildDocument(const Document& base, const DocumentSo
   auto report = [&](double x, const std::string& stage) {
     if (progress && !progress(x, stage)) throw core::Cancelled();
   };
-  report(0.0, "copying the rig and take");
-  auto doc = std::make_unique<Document>();
+  report(0.0, "rebuilding with the edited map");
+  auto doc = std::make_unique<Document>(base.sharedRig, base.sharedTake);  // shared, not copied
   doc->source = source;
-  doc->rig = base.rig;
-  doc->take = base.take;
   doc->fileMap = base.fileMap;
   doc->map = base.fileMap;
   doc->fileMarkerVertices = base.fileMarkerVertices;
-  report(0.3, "rebuilding with the edited map");
   prepareDocument(*doc, setup, [&](double x, const std::string& stage) { report(0.3 + 0.7 * x, stage); });
   doc->faceVertices = base.faceVertices;
   doc->isFace = base.isFace;

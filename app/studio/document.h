@@ -1,8 +1,9 @@
 #pragma once
 // What the studio works on: a rig, a take, its marker map, an optional truth cache, and the Retargeter built on
 // them. A Document is built whole on a worker thread (DocumentLoader) so loading ICT-FaceKit never freezes the
-// window, and it stays put in memory (the Retargeter refers to its rig and take), so it is only handled through
-// std::unique_ptr.
+// window. The rig and take are immutable once loaded and shared (std::shared_ptr<const ...>) by the document, its
+// Retargeter and the documents rebuilt from it after a map edit, which therefore copy neither. A Document stays put
+// in memory (the viewport and scheduler refer to it), so it is only handled through std::unique_ptr.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -49,9 +50,14 @@ struct DocumentSource {
 };
 
 struct Document {
+  /// A document of `rig` and `take` (neither null); the rest is filled by loadDocument or rebuildDocument.
+  Document(std::shared_ptr<const core::Rig> rig, std::shared_ptr<const core::Take> take);
+
   DocumentSource source;
-  core::Rig rig;
-  core::Take take;
+  const std::shared_ptr<const core::Rig> sharedRig;
+  const std::shared_ptr<const core::Take> sharedTake;
+  const core::Rig& rig;                 ///< *sharedRig
+  const core::Take& take;               ///< *sharedTake
   core::MarkerMap fileMap;              ///< the map as its file (or the embedded default) has it
   core::MarkerMap map;                  ///< the map in force: the file's (or the default's) with source.mapEdits
   std::vector<int> fileMarkerVertices;  ///< rig vertex of each take marker as the map file (or names) says
@@ -68,7 +74,6 @@ struct Document {
   float radius = 10.0f;                              ///< half its diagonal, rig units
   double loadSeconds = 0.0;
 
-  Document() = default;
   Document(const Document&) = delete;
   Document& operator=(const Document&) = delete;
   int numFrames() const { return take.numFrames(); }
@@ -84,7 +89,7 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
                                        const LoadProgress& progress = {});
 
 /// A new document for the same rig and take with another marker map (`source.mapEdits` over `base`'s map file):
-/// copies the rig and take, builds a new Retargeter and the viewport data. The truth cache is not copied (it does
+/// shares the rig and take, builds a new Retargeter and the viewport data. The truth cache is not copied (it does
 /// not depend on the map); the caller moves it over from `base` (see adoptTruth). `base` is only read, so the UI
 /// may keep drawing it meanwhile.
 std::unique_ptr<Document> rebuildDocument(const Document& base, const DocumentSource& source,

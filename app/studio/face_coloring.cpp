@@ -39,7 +39,7 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
       out.categorical = true;
       for (int v = 0; v < nv; ++v) {
         const int i = doc.owner[v];
-        if (i >= 0 && doc.isFace[v]) setRow(out.colors, v, palette.color(sol.weights.labels[i]));
+        if (i >= 0 && doc.isFace[v]) setRow(out.colors, v, palette.color(sol.pairs().labels[i]));
       }
       break;
     }
@@ -49,17 +49,17 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
       for (int v = 0; v < nv; ++v) {
         const int i = doc.owner[v];
         if (i < 0 || !doc.isFace[v]) continue;
-        if (!in.previous || !in.previous->solved)
+        if (!in.previous || !in.previous->solved())
           setRow(out.colors, v, first);
         else
-          setRow(out.colors, v, in.previous->weights.labels[i] != sol.weights.labels[i] ? changed : same);
+          setRow(out.colors, v, in.previous->pairs().labels[i] != sol.pairs().labels[i] ? changed : same);
       }
       break;
     }
     case ui::ColoringKind::Weight: {
       const int pose = doc.rig.poseIndex(coloring.pose);
       if (pose < 0) break;
-      const Eigen::VectorXf field = doc.retargeter->blender().poseWeightField(labels, sol.weights, pose);
+      const Eigen::VectorXf field = doc.retargeter->blender().poseWeightField(labels, sol.pairs(), pose);
       for (int v = 0; v < nv; ++v) setRow(out.colors, v, palette::viridis(field[v]));
       out.bar = makeBar("W(" + coloring.pose + ")", 0.0, 1.0, palette::viridis);
       break;
@@ -101,7 +101,7 @@ std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::Fram
     const int i = doc.owner[v];
     if (i < 0) continue;
     const double a = haveArea ? doc.vertexArea[v] : 1.0;
-    const int l = solution.weights.labels[i];
+    const int l = solution.pairs().labels[i];
     onFace[l] = 1;
     whole += a;
     if (visible && !(*visible)[v]) continue;
@@ -109,7 +109,7 @@ std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::Fram
     shown += a;
   }
   for (int i = 0; i < doc.numFeatures(); ++i) {
-    auto it = entries.find(solution.weights.labels[i]);
+    auto it = entries.find(solution.pairs().labels[i]);
     if (it != entries.end()) it->second.features += 1;
   }
   std::vector<ui::LegendEntry> out;

@@ -10,16 +10,16 @@ ui::InspectorModel inspectFeature(Document& doc, int frame, const core::FrameSol
                                   const FrameStats* stats, const InspectOptions& options) {
   ui::InspectorModel m;
   core::Retargeter& r = *doc.retargeter;
-  if (feature < 0 || feature >= r.numFeatures() || !solution.solved) return m;
+  if (feature < 0 || feature >= r.numFeatures() || !solution.solved()) return m;
   const core::LabelSet& labels = r.labels();
   m.valid = true;
   m.feature = feature;
   m.marker = doc.take.markerNames[r.featureMarkers()[feature]];
-  const int chosen = solution.weights.labels[feature];
+  const int chosen = solution.pairs().labels[feature];
   m.poseA = doc.rig.poseNames[labels.poseA(chosen)];
   m.poseB = doc.rig.poseNames[labels.poseB(chosen)];
-  m.wa = solution.weights.wa[feature];
-  m.wb = solution.weights.wb[feature];
+  m.wa = solution.pairs().wa[feature];
+  m.wb = solution.pairs().wb[feature];
   m.w0 = 1.0 - m.wa - m.wb;
   if (stats && stats->featureError.size() > feature && std::isfinite(stats->featureError[feature]))
     m.error = stats->featureError[feature];
@@ -27,15 +27,15 @@ ui::InspectorModel inspectFeature(Document& doc, int frame, const core::FrameSol
   auto costs = r.frameCosts(frame);
   const int L = labels.size();
   const float* unary = costs->unary.data() + static_cast<size_t>(feature) * L;
-  const bool temporal = previous && previous->solved;
+  const bool temporal = previous && previous->solved();
   const bool bp = params.solver == core::SolverKind::Bp;
   const std::vector<int>& nb = r.graph().neighbours[feature];
   std::vector<double> local(L);
   for (int t = 0; t < L; ++t) {
     double c = unary[t];
     if (bp) {
-      if (temporal) c += params.kt * labels.distance(t, previous->weights.labels[feature]);
-      for (int j : nb) c += params.ks * labels.distance(t, solution.weights.labels[j]);
+      if (temporal) c += params.kt * labels.distance(t, previous->pairs().labels[feature]);
+      for (int j : nb) c += params.ks * labels.distance(t, solution.pairs().labels[j]);
     }
     local[t] = c;
   }

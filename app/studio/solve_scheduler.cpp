@@ -46,7 +46,9 @@ class SolveScheduler::PublishVisitor : public core::CancelFlagVisitor {
   const core::TakeSolution* out_;
 };
 
-SolveScheduler::SolveScheduler(Document& doc, const SchedulerOptions& options) : doc_(doc), options_(options) {
+SolveScheduler::SolveScheduler(Document& doc, const SchedulerOptions& options)
+    : doc_(doc), options_(options), heldOut_(doc.take.numMarkers(), true) {
+  for (int m : doc.retargeter->featureMarkers()) heldOut_[m] = false;
   primary_.resize(doc.numFrames());
   baseline_.resize(doc.numFrames());
   if (options_.background) worker_ = std::thread([this] { workerLoop(); });
@@ -65,43 +67,33 @@ SolveScheduler::~SolveScheduler() {
 FrameStats SolveScheduler::computeStats(int f, const core::FrameSolution& s,
                                         const core::FrameSolution* previous) const {
   const core::Retargeter& r = *doc_.retargeter;
-  const core::LabelSet& labels = r.labels();
   FrameStats st;
-  st.energy = s.energy.total();
-  const int nf = r.numFeatures();
-  // Marker error at the features.
-  const Eigen::MatrixXd targets = r.targetPositions(f);
   // Blend through the Retargeter so every solver kind (pose pairs, global weights, ...) is measured the same way.
   Eigen::MatrixXd mesh;
   r.blendFrame(s, mesh);
+  core::measureMarkers(mesh, r.targetPositions(f), r.markerVertices(), heldOut_, st);
+  if (options_.denseStats && !doc_.truth.empty())
+    core::measureDense(mesh, doc_.truth[f], doc_.rig.neutral, doc_.faceVertices, st);
+  if (previous && !previous->solved()) previous = nullptr;
+  // Pose sets are measured as sets (as report.json does); the other kinds by their pairs.
+  const core::PoseSetFrame* sets = std::get_if<core::PoseSetFrame>(&s);
+  const core::PoseSetFrame* prevSets = previous ? std::get_if<core::PoseSetFrame>(previous) : nullptr;
+  if (sets) {
+    auto masks = [](const core::PoseSetWeights& w) {
+      std::vector<uint64_t> m(w.numFeatures());
+      for (int i = 0; i < w.numFeatures(); ++i) m[i] = w.mask(i);
+      return m;
+    };
+    const std::vector<uint64_t> now = masks(sets->sets);
+    const std::vector<uint64_t> before = prevSets ? masks(prevSets->sets) : std::vector<uint64_t>{};
+    core::measureSetLabels(now, prevSets ? &before : nullptr, st);
+  } else {
+    core::measureLabels(s.pairs().labels, previous ? &previous->pairs().labels : nullptr, r.labels(), st);
+  }
+  const int nf = r.numFeatures();
   st.featureError.resize(nf);
-  for (int i = 0; i < nf; ++i) {
-    const int m = r.featureMarkers()[i];
-    if (std::isnan(targets(m, 0))) {
-      st.featureError[i] = std::numeric_limits<float>::quiet_NaN();
-      continue;
-    }
-    const double e2 = (targets.row(m) - mesh.row(r.featureVertices()[i])).squaredNorm();
-    st.featureError[i] = static_cast<float>(std::sqrt(e2));
-    st.markerSq += e2;
-    ++st.markerCount;
-  }
-  if (options_.denseStats && !doc_.truth.empty()) {
-    const Eigen::MatrixXd& truth = doc_.truth[f];
-    for (int v : doc_.faceVertices) {
-      st.denseSq += (mesh.row(v) - truth.row(v)).squaredNorm();
-      st.nothingSq += (doc_.rig.neutral.row(v) - truth.row(v)).squaredNorm();
-    }
-    st.denseCount = static_cast<long>(doc_.faceVertices.size());
-  }
-  if (previous && previous->solved)
-    for (int i = 0; i < nf; ++i) st.flips += previous->weights.labels[i] != s.weights.labels[i];
-  std::vector<int> sets = s.weights.labels;
-  std::sort(sets.begin(), sets.end());
-  st.poseSets = static_cast<int>(std::unique(sets.begin(), sets.end()) - sets.begin());
-  std::vector<char> used(labels.numPoses(), 0);
-  for (int l : s.weights.labels) used[labels.poseA(l)] = used[labels.poseB(l)] = 1;
-  st.poses = static_cast<int>(std::count(used.begin(), used.end(), 1));
+  for (int i = 0; i < nf; ++i) st.featureError[i] = st.markerError[r.featureMarkers()[i]];
+  st.energy = s.energy().total();
   st.meanWeights = r.poseCurves(s).cast<float>();
   return st;
 }
@@ -133,7 +125,7 @@ double SolveScheduler::setParams(const core::SolveParams& params, int visibleFra
     generation = ++generation_;
     cancel_ = true;  // the worker stops at its next sweep
     for (auto& fr : primary_) fr.status = ui::FrameStatus::Stale;
-    if (visibleFrame > 0 && primary_[visibleFrame - 1].solution.solved) {
+    if (visibleFrame > 0 && primary_[visibleFrame - 1].solution.solved()) {
       previous = primary_[visibleFrame - 1].solution;
       havePrevious = true;
     }
@@ -260,7 +252,7 @@ void SolveScheduler::runJob(const Job& job) {
 bool SolveScheduler::frame(bool baseline, int f, SolvedFrame& out) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& frames = baseline ? baseline_ : primary_;
-  if (f < 0 || f >= static_cast<int>(frames.size()) || !frames[f].solution.solved) return false;
+  if (f < 0 || f >= static_cast<int>(frames.size()) || !frames[f].solution.solved()) return false;
   out = frames[f];
   return true;
 }
@@ -279,10 +271,10 @@ void SolveScheduler::snapshot(bool baseline, std::vector<ui::FrameStatus>& statu
   status.resize(frames.size());
   stats.resize(frames.size());
   for (size_t f = 0; f < frames.size(); ++f) {
-    status[f] = frames[f].solution.solved ? frames[f].status : ui::FrameStatus::Stale;
+    status[f] = frames[f].solution.solved() ? frames[f].status : ui::FrameStatus::Stale;
     if (frames[f].status == ui::FrameStatus::InProgress) status[f] = ui::FrameStatus::InProgress;
-    stats[f] = frames[f].solution.solved ? frames[f].stats : FrameStats{};
-    if (!frames[f].solution.solved) stats[f].energy = std::numeric_limits<double>::quiet_NaN();
+    stats[f] = frames[f].solution.solved() ? frames[f].stats : FrameStats{};
+    if (!frames[f].solution.solved()) stats[f].energy = std::numeric_limits<double>::quiet_NaN();
   }
 }
 
@@ -296,8 +288,8 @@ std::vector<std::vector<int>> SolveScheduler::solvedLabels(bool baseline) const 
   const auto& frames = baseline ? baseline_ : primary_;
   std::vector<std::vector<int>> out;
   for (const auto& fr : frames) {
-    if (!fr.solution.solved) break;
-    out.push_back(fr.solution.weights.labels);
+    if (!fr.solution.solved()) break;
+    out.push_back(fr.solution.pairs().labels);
   }
   return out;
 }
@@ -307,7 +299,7 @@ bool SolveScheduler::completeSolution(bool baseline, core::TakeSolution& out) co
   const auto& frames = baseline ? baseline_ : primary_;
   out.frames.clear();
   for (const auto& fr : frames) {
-    if (!fr.solution.solved || fr.status != ui::FrameStatus::Solved) return false;
+    if (!fr.solution.solved() || fr.status != ui::FrameStatus::Solved) return false;
     out.frames.push_back(fr.solution);
   }
   out.params = params_;
@@ -320,7 +312,7 @@ bool SolveScheduler::solvedThrough(bool baseline, int f) const {
   const auto& frames = baseline ? baseline_ : primary_;
   f = std::min(f, static_cast<int>(frames.size()) - 1);
   for (int k = 0; k <= f; ++k)
-    if (!frames[k].solution.solved || frames[k].status != ui::FrameStatus::Solved) return false;
+    if (!frames[k].solution.solved() || frames[k].status != ui::FrameStatus::Solved) return false;
   return true;
 }
 

@@ -11,8 +11,9 @@
 //     the scheduler's mutex inside the visitor's frame() callback, as Retargeter::solve fills out.frames[f] before
 //     calling it).
 // The independent baseline (the compare view's other half) does not depend on k_s, k_t or BP settings, so it is
-// solved once per document, after the unaries are computed. Per-frame statistics (energy, flips, marker and dense
-// RMS, mean pose weights) are computed by whichever thread solved the frame. All accessors copy under the lock.
+// solved once per document, after the unaries are computed. Per-frame statistics (core/metrics/frame_metrics.h:
+// flips, marker and dense RMS; energy, mean pose weights) are computed by whichever thread solved the frame. All
+// accessors copy under the lock.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "app/studio/document.h"
+#include "core/metrics/frame_metrics.h"
 #include "core/retarget/retargeter.h"
 #include "ui/studio_model.h"
 
@@ -40,21 +42,13 @@ struct SchedulerOptions {
   bool denseStats = true;
 };
 
-/// Statistics of one solved frame (NaN / -1 where unknown).
-struct FrameStats {
+/// Statistics of one solved frame: core/metrics' per-frame metrics of its blended mesh and labels (the numbers
+/// report.json sums), plus what the studio shows beside them. Marker sums cover the features only (held-out markers
+/// apart); the dense sums need the document's truth and SchedulerOptions::denseStats.
+struct FrameStats : core::FrameMetrics {
   double energy = 0.0;           ///< F(T) of the frame, normalised cost units
-  double markerSq = 0.0;         ///< sum of squared marker errors over present features, rig units^2
-  int markerCount = 0;           ///< present features
-  double denseSq = 0.0;          ///< sum of squared errors against the truth over moving vertices
-  double nothingSq = 0.0;        ///< same for the neutral (the "do-nothing" error)
-  long denseCount = 0;           ///< moving vertices counted (0: no truth)
-  int flips = 0;                 ///< features whose label differs from the previous frame's
-  int poseSets = 0;              ///< distinct labels over the features
-  int poses = 0;                 ///< distinct poses over the features' labels
   Eigen::VectorXf meanWeights;   ///< P: each pose's weight averaged over the moving vertices
   Eigen::VectorXf featureError;  ///< F: each feature's marker error, rig units (NaN: missing)
-  double markerRms() const { return markerCount ? std::sqrt(markerSq / markerCount) : 0.0; }
-  double denseRms() const { return denseCount ? std::sqrt(denseSq / denseCount) : -1.0; }
 };
 
 struct SolvedFrame {
@@ -122,6 +116,7 @@ class SolveScheduler {
 
   Document& doc_;
   SchedulerOptions options_;
+  std::vector<bool> heldOut_;  ///< per take marker: not a feature (measured apart from the features)
   core::SolveParams params_;
   bool haveParams_ = false;
   std::unique_ptr<core::BpSolver> visibleBp_;  ///< UI thread's warm messages

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include "core/formats/obj_mesh.h"
 #include "core/mesh/polygon_mesh.h"
@@ -12,6 +11,7 @@
 #include "core/util/error.h"
 #include "core/util/json.h"
 #include "core/util/limits.h"
+#include "core/util/parallel_for.h"
 #include "core/util/text_file.h"
 
 namespace fs = std::filesystem;
@@ -115,37 +115,30 @@ Rig loadRig(const std::string& path, const RigLoadOptions& options) {
                    "the rig (" + std::to_string(total) + " OBJ files, " +
                        std::to_string(static_cast<long long>(fileBytes / 1e3)) + " kB)");
 
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
   std::mutex mutex;
   std::string firstError;
   int firstErrorIndex = total;
-  auto work = [&]() {
-    while (!cancelled) {
-      int i = next++;
-      if (i >= total) return;
-      try {
-        meshes[i] = readObj(paths[i]);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (i < firstErrorIndex) {
-          firstErrorIndex = i;
-          firstError = e.what();
-        }
-      }
-      int d = ++done;
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!options.progress(d, total)) cancelled = true;
+  // Every file is read even after one fails, so the error reported is the first file's in order, whatever the
+  // threads did.
+  parallelFor(total, resolveThreads(options.threads, 8), [&](int i) {
+    try {
+      meshes[i] = readObj(paths[i]);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (i < firstErrorIndex) {
+        firstErrorIndex = i;
+        firstError = e.what();
       }
     }
-  };
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, 8);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+    const int d = ++done;
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!options.progress(d, total)) cancelled = true;
+    }
+    return !cancelled;
+  });
   if (cancelled) throw Cancelled();
   if (!firstError.empty()) throw Error(firstError);
 

@@ -16,6 +16,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/metrics/frame_metrics.h"
 #include "core/model/feature_graph.h"
 #include "core/model/label_set.h"
 
@@ -44,10 +45,11 @@ struct TakeMetrics {
 };
 
 /// The label metrics of any per-feature labeling (`labels` frames by features, compared with !=): fills labelFlips,
-/// edgeDiscontinuity, posesPerFrame, frameFlips and framePoses; `posesUsed(frame)` counts the distinct poses of one
-/// frame's labels. labelMetrics (pose pairs) and poseSetMetrics (pose-set masks) are this with their own count.
-template <class Label, class PosesUsed>
-void labelingMetrics(const std::vector<std::vector<Label>>& labels, const FeatureGraph& graph, PosesUsed&& posesUsed,
+/// edgeDiscontinuity, posesPerFrame, frameFlips and framePoses. `measure(frame, previousOrNull, FrameMetrics&)` is
+/// frame_metrics' per-frame count (measureLabels for pose pairs, measureSetLabels for pose-set masks), so a frame's
+/// flips and poses are the same numbers in report.json and on the studio's timeline.
+template <class Label, class Measure>
+void labelingMetrics(const std::vector<std::vector<Label>>& labels, const FeatureGraph& graph, Measure&& measure,
                      TakeMetrics& out) {
   const int nf = static_cast<int>(labels.size());
   out.frameFlips.assign(nf, 0);
@@ -55,13 +57,13 @@ void labelingMetrics(const std::vector<std::vector<Label>>& labels, const Featur
   if (nf == 0) return;
   long flips = 0, flipSamples = 0;
   double disc = 0.0, poses = 0.0;
+  FrameMetrics frame;
   for (int f = 0; f < nf; ++f) {
     const auto& t = labels[f];
+    measure(t, f > 0 ? &labels[f - 1] : nullptr, frame);
     if (f > 0) {
-      int n = 0;
-      for (size_t i = 0; i < t.size(); ++i) n += t[i] != labels[f - 1][i];
-      out.frameFlips[f] = n;
-      flips += n;
+      out.frameFlips[f] = frame.flips;
+      flips += frame.flips;
       flipSamples += static_cast<long>(t.size());
     }
     if (!graph.edges.empty()) {
@@ -69,8 +71,8 @@ void labelingMetrics(const std::vector<std::vector<Label>>& labels, const Featur
       for (const auto& [i, j] : graph.edges) differ += t[i] != t[j];
       disc += static_cast<double>(differ) / graph.edges.size();
     }
-    out.framePoses[f] = posesUsed(t);
-    poses += out.framePoses[f];
+    out.framePoses[f] = frame.poses;
+    poses += frame.poses;
   }
   out.labelFlips = flipSamples ? static_cast<double>(flips) / flipSamples : 0.0;
   out.edgeDiscontinuity = graph.edges.empty() ? 0.0 : disc / nf;
@@ -88,9 +90,10 @@ class MetricsAccumulator {
   MetricsAccumulator(const Eigen::MatrixXd& neutral, std::vector<int> moving);
 
   /// One frame: `output` the blended mesh (#V by 3); `targets` the aligned target markers (#M by 3, NaN missing) at
-  /// `markerVertices`; `heldOut[m]` true for markers hidden from the solve; `truth` the true mesh or nullptr.
+  /// `markerVertices`; `heldOut[m]` true for markers hidden from the solve; `truth` the true mesh or nullptr. The
+  /// frame's own metrics (frame_metrics.h) go to `frameOut` if given.
   void addFrame(const Eigen::MatrixXd& output, const Eigen::MatrixXd& targets, const std::vector<int>& markerVertices,
-                const std::vector<bool>& heldOut, const Eigen::MatrixXd* truth);
+                const std::vector<bool>& heldOut, const Eigen::MatrixXd* truth, FrameMetrics* frameOut = nullptr);
   /// Same, when only the marker vertices of the output were computed (`outputAtMarkers` is #M by 3).
   void addMarkerFrame(const Eigen::MatrixXd& outputAtMarkers, const Eigen::MatrixXd& targets,
                       const std::vector<bool>& heldOut);
@@ -98,8 +101,8 @@ class MetricsAccumulator {
   void finish(TakeMetrics& out) const;
 
  private:
-  void addMarkers(const Eigen::MatrixXd& outputAtMarkers, const Eigen::MatrixXd& targets,
-                  const std::vector<bool>& heldOut);
+  void add(const FrameMetrics& frame);
+  void addDense(const Eigen::MatrixXd& output, const Eigen::MatrixXd& truth, const FrameMetrics& frame);
   const Eigen::MatrixXd& neutral_;
   std::vector<int> moving_;
   double markerSq_ = 0, heldoutSq_ = 0;

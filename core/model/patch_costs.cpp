@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "core/math/kernels.h"
 #include "core/util/error.h"
+#include "core/util/parallel_for.h"
 
 namespace blendmap::core {
 
@@ -134,14 +134,9 @@ void PatchCostModel::unaryFeatureReference(const FrameProjection& frame, int i, 
 void PatchCostModel::unary(const FrameProjection& frame, float* out, int threads) const {
   const size_t L = static_cast<size_t>(labels_.size());
   const int nf = numFeatures();
+  // At least 64 features a thread: below that, starting threads costs more than the features.
   threads = std::clamp(threads, 1, std::max(1, nf / 64));
-  auto block = [&](int t) {
-    for (int i = nf * t / threads; i < nf * (t + 1) / threads; ++i) unaryFeature(frame, i, out + i * L);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(block, t);
-  block(0);
-  for (auto& t : pool) t.join();
+  parallelFor(nf, threads, [&](int i) { unaryFeature(frame, i, out + i * L); });
 }
 
 PairFit<float> PatchCostModel::fit(const FrameProjection& frame, int feature, int label) const {

@@ -39,33 +39,35 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
   double ms = 0.0;
   for (int f = 0; f < nf; ++f) {
     const FrameSolution& fs = solution.frames[f];
-    if (!fs.solved) throw Error("internal: evaluating a take with unsolved frames");
+    if (!fs.solved()) throw Error("internal: evaluating a take with unsolved frames");
     auto t0 = std::chrono::steady_clock::now();
     r.blendFrame(fs, mesh);
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     acc.addFrame(mesh, r.targetPositions(f), r.markerVertices(), heldOut, truth ? &(*truth)[f] : nullptr);
     ev.curves.row(f) = r.poseCurves(fs).transpose();
     std::fill(active.begin(), active.end(), 0);
-    if (fs.globalWeights.size() == np) {
-      for (int p = 0; p < np; ++p) active[p] = fs.globalWeights[p] > kActivePoseWeight;
-    } else if (!fs.sets.empty()) {
-      for (size_t j = 0; j < fs.sets.poses.size(); ++j)
-        if (fs.sets.weights[j] > kActivePoseWeight) active[fs.sets.poses[j]] = 1;
-      std::vector<uint64_t> m(fs.sets.numFeatures());
-      for (size_t i = 0; i < m.size(); ++i) m[i] = fs.sets.mask(static_cast<int>(i));
+    if (const GlobalFrame* g = std::get_if<GlobalFrame>(&fs)) {
+      for (int p = 0; p < np; ++p) active[p] = g->weights[p] > kActivePoseWeight;
+    } else if (const PoseSetFrame* ps = std::get_if<PoseSetFrame>(&fs)) {
+      const PoseSetWeights& sets = ps->sets;
+      for (size_t j = 0; j < sets.poses.size(); ++j)
+        if (sets.weights[j] > kActivePoseWeight) active[sets.poses[j]] = 1;
+      std::vector<uint64_t> m(sets.numFeatures());
+      for (size_t i = 0; i < m.size(); ++i) m[i] = sets.mask(static_cast<int>(i));
       masks.push_back(std::move(m));
     } else {
-      for (size_t i = 0; i < fs.weights.labels.size(); ++i) {
-        const int l = fs.weights.labels[i];
-        if (fs.weights.wa[i] > kActivePoseWeight) active[r.labels().poseA(l)] = 1;
-        if (fs.weights.wb[i] > kActivePoseWeight) active[r.labels().poseB(l)] = 1;
+      const FeatureWeights& w = fs.pairs();
+      for (size_t i = 0; i < w.labels.size(); ++i) {
+        const int l = w.labels[i];
+        if (w.wa[i] > kActivePoseWeight) active[r.labels().poseA(l)] = 1;
+        if (w.wb[i] > kActivePoseWeight) active[r.labels().poseB(l)] = 1;
       }
     }
     int count = 0;
     for (char a : active) count += a;
     ev.metrics.frameActivePoses[f] = count;
     activeSum += count;
-    if (!global) labels.push_back(fs.weights.labels);
+    if (!global) labels.push_back(fs.pairs().labels);
     if (onMesh) onMesh(f, mesh);
   }
   acc.finish(ev.metrics);

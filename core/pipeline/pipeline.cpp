@@ -108,31 +108,32 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   rigOptions.progress = [&](int done, int total) {
     return !job.progress || job.progress(0.3 * done / total, "loading rig");
   };
-  Rig rig = loadRig(job.rigPath, rigOptions);
+  auto rig = std::make_shared<const Rig>(loadRig(job.rigPath, rigOptions));
   progress(0.3, "loading take");
   TakeLoadOptions takeOptions;
   takeOptions.fps = job.fps;
   takeOptions.limits = job.limits;
-  Take take = loadTake(job.takePath, takeOptions);
+  auto take = std::make_shared<const Take>(loadTake(job.takePath, takeOptions));
+  const int nv = rig->numVertices();
   MarkerMap map;
-  if (!job.mapPath.empty()) map = readMarkerMap(job.mapPath, rig.numVertices());
-  std::vector<int> vertices = resolveMarkerVertices(take, job.mapPath.empty() ? nullptr : &map, rig.numVertices());
+  if (!job.mapPath.empty()) map = readMarkerMap(job.mapPath, nv);
+  std::vector<int> vertices = resolveMarkerVertices(*take, job.mapPath.empty() ? nullptr : &map, nv);
   std::vector<Eigen::MatrixXd> truth;
   if (!job.truthPath.empty()) {
     truth = readPc2(job.truthPath, nullptr, job.limits);
-    checkTruth(truth, rig.numVertices(), take.numFrames(), job.truthPath);
+    checkTruth(truth, nv, take->numFrames(), job.truthPath);
   }
   result.timings.loadMs = msSince(tStart);
 
-  checkMemoryLimit(retargetBytes(rig, take, job), job.limits, job.takePath,
-                   "retargeting this take (" + std::to_string(take.numFrames()) + " frames x " +
-                       std::to_string(take.numMarkers()) + " markers on " + std::to_string(rig.numPoses()) +
+  checkMemoryLimit(retargetBytes(*rig, *take, job), job.limits, job.takePath,
+                   "retargeting this take (" + std::to_string(take->numFrames()) + " frames x " +
+                       std::to_string(take->numMarkers()) + " markers on " + std::to_string(rig->numPoses()) +
                        " poses: solution, labels.csv and report)");
   progress(0.35, "setting up");
   auto t0 = Clock::now();
   RetargetSetup setup = job.setup;
-  for (int m : holdoutMarkers(take.numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
-  Retargeter retargeter(rig, take, vertices, setup);
+  for (int m : holdoutMarkers(take->numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
+  Retargeter retargeter(rig, take, std::move(vertices), setup);
   result.timings.setupMs = msSince(t0);
 
   ProgressVisitor unaryProgress(job.progress, 0.4, 0.6, "unary costs");

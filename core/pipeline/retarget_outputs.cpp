@@ -21,13 +21,13 @@ namespace {
 // pose_c, wc, pose_d, wd, ...; w0 = 1 - the sum of all weights.
 std::string poseSetLabelsCsvText(const Retargeter& r, const TakeSolution& solution) {
   const auto& rig = r.rig();
-  const int k = solution.frames[0].sets.k;
+  const int k = std::get<PoseSetFrame>(solution.frames[0]).sets.k;
   std::string out = "frame,marker,vertex,pose_a,pose_b,w0,wa,wb";
   for (int q = 2; q < k; ++q) out += std::string(",pose_") + char('a' + q) + ",w" + char('a' + q);
   out += "\n";
   char buf[64];
   for (int f = 0; f < r.numFrames(); ++f) {
-    const auto& s = solution.frames[f].sets;
+    const PoseSetWeights& s = std::get<PoseSetFrame>(solution.frames[f]).sets;
     for (int i = 0; i < r.numFeatures(); ++i) {
       const int16_t* p = s.poses.data() + static_cast<size_t>(i) * k;
       const float* w = s.weights.data() + static_cast<size_t>(i) * k;
@@ -56,11 +56,12 @@ std::string labelsCsvText(const Retargeter& r, const TakeSolution& solution) {
   if (solution.params.solver == SolverKind::Global)
     // The global solve has no pose sets: one weight per pose for the whole face, written to curves.csv.
     return "# solver global: no pose sets; the per-frame pose weights are curves.csv\n" + out;
-  if (!solution.frames.empty() && solution.frames[0].sets.k > 2) return poseSetLabelsCsvText(r, solution);
+  const PoseSetFrame* sets = solution.frames.empty() ? nullptr : std::get_if<PoseSetFrame>(&solution.frames[0]);
+  if (sets && sets->sets.k > 2) return poseSetLabelsCsvText(r, solution);
   out.reserve(static_cast<size_t>(r.numFrames()) * r.numFeatures() * 64);
   char buf[64];
   for (int f = 0; f < r.numFrames(); ++f) {
-    const auto& w = solution.frames[f].weights;
+    const FeatureWeights& w = solution.frames[f].pairs();
     for (int i = 0; i < r.numFeatures(); ++i) {
       const int l = w.labels[i];
       out += std::to_string(take.frameNumbers[f]);
@@ -160,7 +161,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   }
   j.set("alignment", align);
   double meanSweeps = 0.0, convergedFraction = 0.0;
-  for (const auto& f : s.frames) meanSweeps += f.stats.sweeps, convergedFraction += f.stats.converged;
+  for (const auto& f : s.frames) meanSweeps += f.iterations(), convergedFraction += f.converged();
   if (nf) meanSweeps /= nf, convergedFraction /= nf;
   if (s.params.solver == SolverKind::Bp) {
     Json bp = Json::object();
@@ -182,7 +183,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   }
   Json perFrame = Json::array();
   for (int f = 0; f < nf; ++f) {
-    const auto& e = s.frames[f].energy;
+    const EnergyTerms& e = s.frames[f].energy();
     Json pf = Json::object();
     pf.set("frame", r.take().frameNumbers[f]);
     pf.set("energy", e.total());

@@ -4,9 +4,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "core/util/error.h"
+#include "core/util/overloaded.h"
+#include "core/util/parallel_for.h"
 
 namespace blendmap::core {
 
@@ -17,42 +18,22 @@ double msSince(Clock::time_point t0) {
 }
 }  // namespace
 
-std::string solverName(SolverKind kind) {
-  switch (kind) {
-    case SolverKind::Independent:
-      return "independent";
-    case SolverKind::Bp:
-      return "bp";
-    case SolverKind::Global:
-      return "global";
-    case SolverKind::PoseSets:
-      return "sets";
-  }
-  return "?";
-}
-
-SolverKind parseSolverKind(const std::string& name) {
-  if (name == "bp") return SolverKind::Bp;
-  if (name == "independent") return SolverKind::Independent;
-  if (name == "global") return SolverKind::Global;
-  if (name == "sets") return SolverKind::PoseSets;
-  throw Error("unknown solver '" + name + "' (use bp, independent, global or sets)");
-}
-
 int TakeSolution::numSolved() const {
   int n = 0;
-  for (const auto& f : frames) n += f.solved ? 1 : 0;
+  for (const auto& f : frames) n += f.solved() ? 1 : 0;
   return n;
 }
 
-size_t FrameCosts::bytes() const {
-  size_t b = unary.size() * sizeof(float) + static_cast<size_t>(projection.b.size()) * sizeof(float);
-  for (const auto& g : projection.partialGrams) b += static_cast<size_t>(g.size()) * sizeof(float);
-  return b + projection.c.size() * sizeof(float) + projection.present.size() * 2 * sizeof(int);
-}
-
-Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> markerVertices, const RetargetSetup& setup)
-    : rig_(rig), take_(take), setup_(setup), markerVertices_(std::move(markerVertices)) {
+Retargeter::Retargeter(std::shared_ptr<const Rig> rigPtr, std::shared_ptr<const Take> takePtr,
+                       std::vector<int> markerVertices, const RetargetSetup& setup)
+    : rig_(std::move(rigPtr)),
+      take_(std::move(takePtr)),
+      setup_(setup),
+      markerVertices_(std::move(markerVertices)),
+      cache_(take_ ? take_->numFrames() : 0, setup.unaryCacheBytes) {
+  if (!rig_ || !take_) throw Error("internal: a Retargeter needs a rig and a take");
+  const Rig& rig = *rig_;
+  const Take& take = *take_;
   if (static_cast<int>(markerVertices_.size()) != take.numMarkers())
     throw Error("internal: one rig vertex per take marker is needed");
   std::vector<bool> excluded(take.numMarkers(), false);
@@ -71,13 +52,40 @@ Retargeter::Retargeter(const Rig& rig, const Take& take, std::vector<int> marker
   graph_ = buildFeatureGraph(rig, topology_, featureVertices_, setup.graph);
   costs_ = std::make_unique<PatchCostModel>(rig, featureVertices_, graph_, setup.cost);
   blender_ = std::make_unique<Blender>(rig, topology_, featureVertices_, setup.blend);
-  global_ = std::make_unique<GlobalSolver>(rig, featureVertices_, costs_->sigma2());
-  poseSets_ = std::make_unique<PoseSetSolver>(*costs_, graph_);
   movingVertices_ = rig.movingVertices();
-  setBlender_ = std::make_unique<PoseSetBlender>(rig, topology_, *blender_, featureVertices_, setup.poseBlend);
-  refit_ = std::make_unique<BlendRefit>(rig, *setBlender_, graph_, featureVertices_, costs_->sigma2());
-  cache_.resize(take.numFrames());
-  lruAt_.resize(take.numFrames());
+}
+
+const GlobalSolver& Retargeter::globalSolver() const {
+  return global_.get([&] { return std::make_unique<GlobalSolver>(*rig_, featureVertices_, costs_->sigma2()); });
+}
+
+const PoseSetSolver& Retargeter::poseSetSolver() const {
+  return poseSets_.get([&] { return std::make_unique<PoseSetSolver>(*costs_, graph_); });
+}
+
+const PoseSetBlender& Retargeter::poseSetBlender() const {
+  return setBlender_.get([&] {
+    return std::make_unique<PoseSetBlender>(*rig_, topology_, *blender_, featureVertices_, setup_.poseBlend);
+  });
+}
+
+const BlendRefit& Retargeter::blendRefit() const {
+  return refit_.get([&] {
+    return std::make_unique<BlendRefit>(*rig_, poseSetBlender(), graph_, featureVertices_, costs_->sigma2());
+  });
+}
+
+bool Retargeter::solverStateBuilt(SolverKind kind) const {
+  switch (kind) {
+    case SolverKind::Global:
+      return global_.built();
+    case SolverKind::PoseSets:
+      return poseSets_.built();
+    case SolverKind::Independent:
+    case SolverKind::Bp:
+      return true;
+  }
+  return false;
 }
 
 Eigen::MatrixXd Retargeter::featureDisplacements(int frame) const {
@@ -90,13 +98,12 @@ Eigen::MatrixXd Retargeter::featureDisplacements(int frame) const {
 Eigen::MatrixXd Retargeter::targetPositions(int frame) const {
   const Eigen::MatrixXd& D = alignment_.displacement[frame];
   Eigen::MatrixXd out(D.rows(), 3);
-  for (int m = 0; m < D.rows(); ++m) out.row(m) = rig_.neutral.row(markerVertices_[m]) + D.row(m);
+  for (int m = 0; m < D.rows(); ++m) out.row(m) = rig_->neutral.row(markerVertices_[m]) + D.row(m);
   return out;
 }
 
 int Retargeter::threadCount() const {
-  const int t = setup_.threads > 0 ? setup_.threads : static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(t, 1, 64);
+  return resolveThreads(setup_.threads, 64);
 }
 
 std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame) {
@@ -105,128 +112,61 @@ std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame) {
 }
 
 std::shared_ptr<const FrameCosts> Retargeter::frameCosts(int frame, int threads) {
-  {
-    std::lock_guard<std::mutex> lock(cacheMutex_);
-    if (cache_[frame]) {
-      lru_.splice(lru_.begin(), lru_, lruAt_[frame]);
-      return cache_[frame];
-    }
-    if (oversizedFrame_ == frame) return oversized_;
-  }
-  auto t0 = Clock::now();
-  auto costs = std::make_shared<FrameCosts>();
-  {
-    // Reuse an evicted frame's buffer: a fresh 60 MB allocation per dense frame costs more in page faults and
-    // zeroing than computing the costs (measured: 200 against 26 ms per frame on ICT-FaceKit's 9,409 features).
-    std::lock_guard<std::mutex> lock(cacheMutex_);
-    if (!spareUnary_.empty()) {
-      costs->unary = std::move(spareUnary_.back());
-      spareUnary_.pop_back();
-    }
-  }
-  costs->projection = costs_->project(featureDisplacements(frame));
-  costs->unary.resize(static_cast<size_t>(numFeatures()) * labels().size());
-  costs_->unary(costs->projection, costs->unary.data(), threads);
-  const double ms = msSince(t0);
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  unaryMs_ += ms;
-  ++unaryFrames_;
-  if (cache_[frame]) {  // another thread won the race; keep one copy
-    lru_.splice(lru_.begin(), lru_, lruAt_[frame]);
-    return cache_[frame];
-  }
-  const size_t bytes = costs->bytes();
-  if (bytes > setup_.unaryCacheBytes) {
-    recycle(oversized_);
-    oversized_ = costs;
-    oversizedFrame_ = frame;
-    return costs;
-  }
-  while (cachedBytes_ + bytes > setup_.unaryCacheBytes && !lru_.empty()) {
-    const int old = lru_.back();
-    lru_.pop_back();
-    cachedBytes_ -= cache_[old]->bytes();
-    recycle(cache_[old]);
-    ++evictions_;
-  }
-  cache_[frame] = costs;
-  lru_.push_front(frame);
-  lruAt_[frame] = lru_.begin();
-  cachedBytes_ += bytes;
-  return costs;
-}
-
-void Retargeter::recycle(std::shared_ptr<const FrameCosts>& costs) {
-  // Only a buffer nobody else holds: copies are handed out under cacheMutex_ (held here), so a count of one cannot
-  // grow behind our back.
-  if (costs && costs.use_count() == 1 && spareUnary_.size() < 2)
-    spareUnary_.push_back(std::move(const_cast<FrameCosts&>(*costs).unary));
-  costs.reset();
+  return cache_.get(frame, [&](int f, FrameCosts& out) {
+    out.projection = costs_->project(featureDisplacements(f));
+    out.unary.resize(static_cast<size_t>(numFeatures()) * labels().size());
+    costs_->unary(out.projection, out.unary.data(), threads);
+  });
 }
 
 bool Retargeter::isCached(int frame) const {
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  return static_cast<bool>(cache_[frame]);
+  return cache_.contains(frame);
 }
 
 long Retargeter::cacheEvictions() const {
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  return evictions_;
+  return cache_.evictions();
 }
 
 void Retargeter::precompute(SolveVisitor* visitor) {
-  const int threads = threadCount();
-  std::atomic<int> next{0}, done{0};
-  std::atomic<bool> cancelled{false}, full{false};
   const int nf = numFrames();
-  auto work = [&](bool reporter) {
-    while (!cancelled && !full) {
-      const int f = next++;
-      if (f >= nf) return;
-      const size_t bytes = frameCosts(f, 1)->bytes();
-      // Past the cap, computing more would only evict what we just computed.
-      if (cachedBytes() + bytes > setup_.unaryCacheBytes) full = true;
-      const int d = ++done;
-      if (reporter && visitor && !visitor->frame(f, d, nf)) cancelled = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, false);
-  work(true);
-  for (auto& t : pool) t.join();
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false}, full{false};
+  // Frames on several threads, each frame's features on one; the visitor hears only from the calling thread.
+  parallelFor(nf, threadCount(), [&](int f, int thread) {
+    const size_t bytes = frameCosts(f, 1)->bytes();
+    // Past the cap, computing more would only evict what we just computed.
+    if (cache_.bytes() + bytes > setup_.unaryCacheBytes) full = true;
+    const int d = ++done;
+    if (thread == 0 && visitor && !visitor->frame(f, d, nf)) cancelled = true;
+    return !cancelled && !full;
+  });
   if (cancelled) throw Cancelled();
 }
 
 double Retargeter::unaryMsTotal() const {
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  return unaryMs_;
+  return cache_.computeMs();
 }
 int Retargeter::unaryFramesComputed() const {
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  return unaryFrames_;
+  return cache_.framesComputed();
 }
 size_t Retargeter::cachedBytes() const {
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  return cachedBytes_;
+  return cache_.bytes();
 }
 
 std::unique_ptr<BpSolver> Retargeter::makeBpSolver(const BpOptions& options) const {
   return std::make_unique<BpSolver>(labels(), graph_, options);
 }
 
-void Retargeter::computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous,
-                                FrameSolution& out) const {
-  (void)frame;
+void Retargeter::fitPairWeights(const FrameCosts& costs, const FrameSolution* previous, FeatureWeights& w) const {
   const int nf = numFeatures();
-  auto& w = out.weights;
+  const FeatureWeights* held = previous ? &previous->pairs() : nullptr;
   w.wa.resize(nf);
   w.wb.resize(nf);
   for (int i = 0; i < nf; ++i) {
-    if (costs.projection.present[i] == 0 && previous && previous->solved &&
-        previous->weights.labels[i] == w.labels[i]) {
+    if (costs.projection.present[i] == 0 && held && !held->labels.empty() && held->labels[i] == w.labels[i]) {
       // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
-      w.wa[i] = previous->weights.wa[i];
-      w.wb[i] = previous->weights.wb[i];
+      w.wa[i] = held->wa[i];
+      w.wb[i] = held->wb[i];
       continue;
     }
     PairFit<float> f = costs_->fit(costs.projection, i, w.labels[i]);
@@ -240,15 +180,29 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
   if (!(params.ks >= 0.0) || !(params.kt >= 0.0) || !std::isfinite(params.ks) || !std::isfinite(params.kt))
     throw Error("k_s and k_t must be finite and non-negative (got " + std::to_string(params.ks) + ", " +
                 std::to_string(params.kt) + ")");
-  if (params.solver == SolverKind::Global) return solveGlobalFrame(frame, previous, params);
-  if (params.solver == SolverKind::PoseSets) return solvePoseSetFrame(frame, previous, params, visitor);
+  if (previous && !previous->solved()) previous = nullptr;
+  switch (params.solver) {
+    case SolverKind::Global:
+      return solveGlobalFrame(frame, previous, params);
+    case SolverKind::PoseSets:
+      return solvePoseSetFrame(frame, previous, params, visitor);
+    case SolverKind::Independent:
+    case SolverKind::Bp:
+      break;
+  }
+  return solvePairFrame(frame, previous, params, bp, visitor);
+}
+
+FrameSolution Retargeter::solvePairFrame(int frame, const FrameSolution* previous, const SolveParams& params,
+                                         BpSolver* bp, SolveVisitor* visitor) {
   auto costs = frameCosts(frame);
-  FrameSolution out;
+  // Any solved kind's pairs: after a change of solver the previous frame may come from another kind.
   static const std::vector<int> none;
-  const std::vector<int>& prevLabels = (previous && previous->solved) ? previous->weights.labels : none;
+  const std::vector<int>& prevLabels = previous ? previous->pairs().labels : none;
+  FeatureWeights pairs;
+  BpFrameStats stats;
   if (params.solver == SolverKind::Independent) {
-    solveIndependent(costs->unary.data(), numFeatures(), labels().size(), out.weights.labels);
-    out.stats.converged = true;
+    solveIndependent(costs->unary.data(), numFeatures(), labels().size(), pairs.labels);
   } else {
     std::unique_ptr<BpSolver> local;
     if (!bp) {
@@ -256,25 +210,25 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
       bp = local.get();
     }
     bp->setOptions(params.bp);
-    out.stats =
-        bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, out.weights.labels, visitor, frame);
+    stats = bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, pairs.labels, visitor, frame);
   }
-  computeWeights(frame, *costs, previous, out);
+  fitPairWeights(*costs, previous, pairs);
   if (params.refit.enabled) {
     // The pairs stay; only their weights are re-solved so that the blend fits the markers.
-    PoseSetWeights sets = poseSetsFromPairs(labels(), out.weights);
-    const PoseSetWeights prevSets = previous && previous->solved && !previous->weights.labels.empty()
-                                        ? poseSetsFromPairs(labels(), previous->weights)
+    PoseSetWeights sets = poseSetsFromPairs(labels(), pairs);
+    const PoseSetWeights prevSets = previous && !previous->pairs().labels.empty()
+                                        ? poseSetsFromPairs(labels(), previous->pairs())
                                         : PoseSetWeights{};
-    refit_->refit(featureDisplacements(frame), sets, params.refit, prevSets.empty() ? nullptr : &prevSets);
+    blendRefit().refit(featureDisplacements(frame), sets, params.refit, prevSets.empty() ? nullptr : &prevSets);
     for (int i = 0; i < numFeatures(); ++i) {
-      out.weights.wa[i] = sets.weights[2 * i];
-      out.weights.wb[i] = sets.weights[2 * i + 1];
+      pairs.wa[i] = sets.weights[2 * i];
+      pairs.wb[i] = sets.weights[2 * i + 1];
     }
   }
-  out.energy = frameEnergy(labels(), graph_, costs->unary.data(), out.weights.labels, prevLabels, params.ks, params.kt);
-  out.solved = true;
-  return out;
+  const EnergyTerms energy =
+      frameEnergy(labels(), graph_, costs->unary.data(), pairs.labels, prevLabels, params.ks, params.kt);
+  if (params.solver == SolverKind::Independent) return IndependentFrame{std::move(pairs), energy};
+  return BpFrame{std::move(pairs), energy, stats};
 }
 
 void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor) {
@@ -282,7 +236,8 @@ void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisito
   out.frames.assign(numFrames(), FrameSolution{});
   out.unaryMs = 0.0;
   out.solveMs = 0.0;
-  std::unique_ptr<BpSolver> bp = makeBpSolver(params.bp);
+  // The warm-start messages of this pass; only BP has any (335 MB on the dense graph, so not for other kinds).
+  std::unique_ptr<BpSolver> bp = params.solver == SolverKind::Bp ? makeBpSolver(params.bp) : nullptr;
   for (int f = 0; f < numFrames(); ++f) {
     if (params.solver != SolverKind::Global) {  // the global solve needs no unary costs
       const double unaryBefore = unaryMsTotal();
@@ -309,84 +264,87 @@ Eigen::MatrixXd Retargeter::blendFrame(const FrameSolution& frame) const {
 }
 
 void Retargeter::blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) const {
-  if (frame.globalWeights.size() > 0) {
-    out = rig_.evaluate(frame.globalWeights);
-    return;
-  }
-  if (!frame.sets.empty()) {
-    setBlender_->blend(frame.sets, out);
-    return;
-  }
-  if (!setup_.poseBlend.isDefault()) {
-    setBlender_->blend(poseSetsFromPairs(labels(), frame.weights), out);
-    return;
-  }
-  blender_->blend(labels(), frame.weights, out);
+  auto pairs = [&](const FeatureWeights& w) {
+    if (setup_.poseBlend.isDefault())
+      blender_->blend(labels(), w, out);
+    else
+      poseSetBlender().blend(poseSetsFromPairs(labels(), w), out);
+  };
+  std::visit(Overloaded{[](const UnsolvedFrame&) { throw Error("internal: blending a frame that is not solved"); },
+                        [&](const IndependentFrame& s) { pairs(s.pairs); }, [&](const BpFrame& s) { pairs(s.pairs); },
+                        [&](const GlobalFrame& s) { out = rig_->evaluate(s.weights); },
+                        [&](const PoseSetFrame& s) { poseSetBlender().blend(s.sets, out); }},
+             static_cast<const FrameSolution::variant&>(frame));
 }
 
 Eigen::VectorXd Retargeter::poseCurves(const FrameSolution& frame) const {
-  if (frame.globalWeights.size() > 0) return frame.globalWeights;
-  if (!frame.sets.empty()) return setBlender_->meanPoseWeights(frame.sets, movingVertices_);
-  if (!setup_.poseBlend.isDefault())
-    return setBlender_->meanPoseWeights(poseSetsFromPairs(labels(), frame.weights), movingVertices_);
-  return blender_->meanPoseWeights(labels(), frame.weights);
+  auto pairs = [&](const FeatureWeights& w) -> Eigen::VectorXd {
+    if (setup_.poseBlend.isDefault()) return blender_->meanPoseWeights(labels(), w);
+    return poseSetBlender().meanPoseWeights(poseSetsFromPairs(labels(), w), movingVertices_);
+  };
+  return std::visit(
+      Overloaded{[](const UnsolvedFrame&) -> Eigen::VectorXd {
+                   throw Error("internal: pose curves of a frame that is not solved");
+                 },
+                 [&](const IndependentFrame& s) { return pairs(s.pairs); },
+                 [&](const BpFrame& s) { return pairs(s.pairs); },
+                 [&](const GlobalFrame& s) -> Eigen::VectorXd { return s.weights; },
+                 [&](const PoseSetFrame& s) { return poseSetBlender().meanPoseWeights(s.sets, movingVertices_); }},
+      static_cast<const FrameSolution::variant&>(frame));
 }
 
 FrameSolution Retargeter::solvePoseSetFrame(int frame, const FrameSolution* previous, const SolveParams& params,
                                             SolveVisitor* visitor) {
   auto costs = frameCosts(frame);  // the projection is shared with the pair solvers' cache
+  // The previous frame's sets, when it was solved with sets of this size.
+  const PoseSetFrame* before = previous ? std::get_if<PoseSetFrame>(previous) : nullptr;
   std::vector<uint64_t> prev;
-  if (previous && previous->solved && previous->sets.k == params.sets.setSize) {
+  if (before && before->sets.k == params.sets.setSize) {
     prev.resize(numFeatures());
-    for (int i = 0; i < numFeatures(); ++i) prev[i] = previous->sets.mask(i);
+    for (int i = 0; i < numFeatures(); ++i) prev[i] = before->sets.mask(i);
   }
-  const SetFrameCosts setCosts = poseSets_->frameCosts(costs->projection, prev, params.sets);
-  FrameSolution out;
+  const PoseSetSolver& solver = poseSetSolver();
+  const SetFrameCosts setCosts = solver.frameCosts(costs->projection, prev, params.sets);
+  PoseSetFrame out;
   double energy = 0.0;
-  out.sets = poseSets_->solve(setCosts, prev, params.ks, params.kt, params.bp, &out.stats, &energy, visitor, frame);
+  out.sets = solver.solve(setCosts, prev, params.ks, params.kt, params.bp, &out.bp, &energy, visitor, frame);
   const int nf = numFeatures(), k = out.sets.k;
   for (int i = 0; i < nf; ++i) {
-    if (costs->projection.present[i] != 0 || !previous || !previous->solved || prev.empty() ||
-        previous->sets.mask(i) != out.sets.mask(i))
-      continue;
+    if (costs->projection.present[i] != 0 || prev.empty() || before->sets.mask(i) != out.sets.mask(i)) continue;
     // Nothing observed in the patch this frame: hold the last weights rather than snapping to neutral.
     for (int q = 0; q < k; ++q)
-      out.sets.weights[static_cast<size_t>(i) * k + q] = previous->sets.weights[static_cast<size_t>(i) * k + q];
+      out.sets.weights[static_cast<size_t>(i) * k + q] = before->sets.weights[static_cast<size_t>(i) * k + q];
   }
   if (params.refit.enabled)
-    refit_->refit(featureDisplacements(frame), out.sets, params.refit,
-                  previous && previous->solved && !previous->sets.empty() ? &previous->sets : nullptr);
-  out.weights = dominantPairs(labels(), out.sets);
+    blendRefit().refit(featureDisplacements(frame), out.sets, params.refit,
+                       before && !before->sets.empty() ? &before->sets : nullptr);
+  out.pairs = dominantPairs(labels(), out.sets);
   out.energy.unary = energy;  // the whole set energy (unary + temporal + spatial) is reported as one number
-  out.solved = true;
   return out;
 }
 
 FrameSolution Retargeter::solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const {
-  FrameSolution out;
-  const Eigen::VectorXd* prev = previous && previous->solved && previous->globalWeights.size() == rig_.numPoses()
-                                    ? &previous->globalWeights
-                                    : nullptr;
+  GlobalFrame out;
+  const GlobalFrame* before = previous ? std::get_if<GlobalFrame>(previous) : nullptr;
+  const Eigen::VectorXd* prev = before ? &before->weights : nullptr;
   Eigen::VectorXd w;
   if (prev) w = *prev;
   double data = 0.0, temporal = 0.0;
-  const BoundedQpStats qp = global_->solveFrame(featureDisplacements(frame), prev, params.global, w, &data, &temporal);
-  out.globalWeights = w;
-  out.stats.sweeps = qp.iterations;
-  out.stats.converged = qp.converged;
+  out.qp = globalSolver().solveFrame(featureDisplacements(frame), prev, params.global, w, &data, &temporal);
   out.energy.unary = data;
   out.energy.temporal = temporal;
   // Each feature's two most contributing poses, for displays that show pose pairs.
-  const int nf = numFeatures(), np = rig_.numPoses();
-  out.weights.labels.resize(nf);
-  out.weights.wa.resize(nf);
-  out.weights.wb.resize(nf);
+  const Rig& rig = *rig_;
+  const int nf = numFeatures(), np = rig.numPoses();
+  out.pairs.labels.resize(nf);
+  out.pairs.wa.resize(nf);
+  out.pairs.wb.resize(nf);
   for (int i = 0; i < nf; ++i) {
     const int v = featureVertices_[i];
     int best = 0, second = 1;
     double cBest = -1.0, cSecond = -1.0;
     for (int p = 0; p < np; ++p) {
-      const double c = w[p] * rig_.deltas[p].row(v).norm();
+      const double c = w[p] * rig.deltas[p].row(v).norm();
       if (c > cBest) {
         second = best, cSecond = cBest;
         best = p, cBest = c;
@@ -396,11 +354,11 @@ FrameSolution Retargeter::solveGlobalFrame(int frame, const FrameSolution* previ
     }
     if (best == second) second = best == 0 ? 1 : 0;
     const int a = std::min(best, second), b = std::max(best, second);
-    out.weights.labels[i] = labels().index(a, b);
-    out.weights.wa[i] = static_cast<float>(w[a]);
-    out.weights.wb[i] = static_cast<float>(w[b]);
+    out.pairs.labels[i] = labels().index(a, b);
+    out.pairs.wa[i] = static_cast<float>(w[a]);
+    out.pairs.wb[i] = static_cast<float>(w[b]);
   }
-  out.solved = true;
+  out.weights = std::move(w);
   return out;
 }
 

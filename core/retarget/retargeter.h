@@ -1,22 +1,24 @@
 #pragma once
 // The stateful retargeting engine: everything between an aligned take and per-frame pose sets and weights.
 //
-// Construction does the work that does not depend on k_s, k_t or the solver: alignment, mesh topology, feature graph,
-// patches and Gram matrices, blending weights. Per-frame projections and unary costs are computed on first use
-// (or all at once by `precompute`, on several threads) and cached, so a change of k_s, k_t, the iteration cap or
-// damping re-runs only the solve (the studio relies on this). A one-call entry point for scripts is retarget() in
-// pipeline/pipeline.h.
+// The Retargeter shares ownership of its rig and take (std::shared_ptr<const ...>), so several Retargeters of one
+// take (the studio rebuilds one after each marker-map edit) hold one copy of them. Construction does the work that
+// every solver kind needs and that does not depend on k_s, k_t or the solver: alignment, mesh topology, feature
+// graph, patches and Gram matrices, blending weights. What only one solver kind needs (the global solver's pose
+// matrices, the pose-set solver and blender, the blend refit) is built when that kind is first used, and a BP
+// solver only for BP solves. Per-frame projections and unary costs are computed on first use (or all at once by
+// `precompute`, on several threads) and cached (unary_cache.h), so a change of k_s, k_t, the iteration cap or
+// damping re-runs only the solve (the studio relies on this). A one-call entry point for scripts is
+// runRetargetJob() in pipeline/pipeline.h.
 
 #include <Eigen/Core>
-#include <functional>
-#include <list>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/align/alignment.h"
 #include "core/blend/blender.h"
+#include "core/blend/pose_set_blender.h"
 #include "core/blend/pose_set_weights.h"
 #include "core/formats/rig.h"
 #include "core/formats/take.h"
@@ -24,22 +26,15 @@
 #include "core/model/feature_graph.h"
 #include "core/model/patch_costs.h"
 #include "core/retarget/blend_refit.h"
+#include "core/retarget/frame_solution.h"
 #include "core/retarget/global_solver.h"
 #include "core/retarget/pose_set_solver.h"
+#include "core/retarget/unary_cache.h"
 #include "core/solve/bp_solver.h"
-#include "core/solve/energy.h"
 #include "core/solve/visitor.h"
+#include "core/util/lazy.h"
 
 namespace blendmap::core {
-
-enum class SolverKind {
-  Independent,  ///< Pighin & Lewis 2006: each feature's best pose set alone
-  Bp,           ///< Ma, Fyffe & Debevec 2008: causal loopy BP with spatial and temporal Hamming costs
-  Global,       ///< global bounded least squares: one weight in [0, 1] per pose for the whole face (global_solver.h)
-  PoseSets,     ///< variant: BP over pruned per-feature lists of 3- or 4-pose sets (pose_set_solver.h)
-};
-std::string solverName(SolverKind kind);
-SolverKind parseSolverKind(const std::string& name);
 
 /// What is fixed when a Retargeter is built.
 struct RetargetSetup {
@@ -71,25 +66,6 @@ struct SolveParams {
   BlendRefitOptions refit;    ///< any local solver: re-solve the chosen sets' weights so the blend fits (off)
 };
 
-/// One frame's result: labels and weights per feature, the energy reached and BP statistics.
-///
-/// SolverKind::Global fills `globalWeights` (one weight per pose for the whole face; the mesh is Rig::evaluate of
-/// it). So that displays of pose pairs keep working, its `weights` then hold each feature's two most contributing
-/// poses (largest w_p |delta_p(v_i)|) and their global weights; blending, curves and metrics use `globalWeights`.
-/// For Global, `stats.sweeps` counts active-set iterations and `energy` holds the data term (unary) and lambda_t
-/// term (temporal).
-///
-/// SolverKind::PoseSets fills `sets` (k poses per feature); `weights` then hold each feature's two heaviest poses
-/// (dominantPairs) for displays, and blending, curves and metrics use `sets`.
-struct FrameSolution {
-  FeatureWeights weights;
-  Eigen::VectorXd globalWeights;  ///< P weights (SolverKind::Global), empty otherwise
-  PoseSetWeights sets;            ///< pose sets of k poses (SolverKind::PoseSets), empty otherwise
-  EnergyTerms energy;
-  BpFrameStats stats;
-  bool solved = false;
-};
-
 struct TakeSolution {
   SolveParams params;
   std::vector<FrameSolution> frames;
@@ -98,22 +74,21 @@ struct TakeSolution {
   int numSolved() const;
 };
 
-/// A cached frame: the projection of its targets and the unary costs (F by L, row-major).
-struct FrameCosts {
-  FrameProjection projection;
-  std::vector<float> unary;
-  size_t bytes() const;
-};
-
 class Retargeter {
  public:
-  /// `markerVertices[m]` is the rig vertex of take marker m. The rig and take must outlive the Retargeter.
-  Retargeter(const Rig& rig, const Take& take, std::vector<int> markerVertices, const RetargetSetup& setup = {});
+  /// `markerVertices[m]` is the rig vertex of take marker m. Throws Error for a null rig or take.
+  Retargeter(std::shared_ptr<const Rig> rig, std::shared_ptr<const Take> take, std::vector<int> markerVertices,
+             const RetargetSetup& setup = {});
+  Retargeter(const Retargeter&) = delete;
+  Retargeter& operator=(const Retargeter&) = delete;
 
-  const Rig& rig() const { return rig_; }
-  const Take& take() const { return take_; }
+  const Rig& rig() const { return *rig_; }
+  const Take& take() const { return *take_; }
+  /// The shared rig and take, for another Retargeter of the same take.
+  const std::shared_ptr<const Rig>& sharedRig() const { return rig_; }
+  const std::shared_ptr<const Take>& sharedTake() const { return take_; }
   const RetargetSetup& setup() const { return setup_; }
-  int numFrames() const { return take_.numFrames(); }
+  int numFrames() const { return take_->numFrames(); }
   int numFeatures() const { return static_cast<int>(featureMarkers_.size()); }
   /// Take marker index of each feature.
   const std::vector<int>& featureMarkers() const { return featureMarkers_; }
@@ -150,7 +125,8 @@ class Retargeter {
 
   /// A BP solver over this Retargeter's graph (its messages are the warm-start state).
   std::unique_ptr<BpSolver> makeBpSolver(const BpOptions& options) const;
-  /// Solves one frame given the previous frame's labels (empty for none), with `bp` holding warm messages.
+  /// Solves one frame given the previous frame's solution (null or unsolved for none), with `bp` holding warm
+  /// messages for SolverKind::Bp (null: a cold solver for this call).
   FrameSolution solveFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
                            SolveVisitor* visitor = nullptr);
   /// Solves the whole take causally, frame by frame. `out.frames[f]` is complete before visitor->frame(f) is
@@ -164,19 +140,31 @@ class Retargeter {
   /// Each pose's weight for one solved frame (P): the global weights, or the blended W_p averaged over the moving
   /// vertices (Blender::meanPoseWeights) for local solvers. What curves.csv holds.
   Eigen::VectorXd poseCurves(const FrameSolution& frame) const;
-  /// The global solver over this Retargeter's features.
-  const GlobalSolver& globalSolver() const { return *global_; }
-  const PoseSetSolver& poseSetSolver() const { return *poseSets_; }
-  const BlendRefit& blendRefit() const { return *refit_; }
-  const PoseSetBlender& poseSetBlender() const { return *setBlender_; }
+  /// The per-kind state, each built on first use (thread-safe): the global solver over this Retargeter's features,
+  /// the pose-set solver, the pose-set blender (pose sets, and pairs under a non-default RetargetSetup::poseBlend),
+  /// the blend refit.
+  const GlobalSolver& globalSolver() const;
+  const PoseSetSolver& poseSetSolver() const;
+  const PoseSetBlender& poseSetBlender() const;
+  const BlendRefit& blendRefit() const;
+  /// Whether the state only `kind` needs has been built yet (Global: the global solver; PoseSets: the pose-set
+  /// solver). Independent and BP need none beyond what every kind shares.
+  bool solverStateBuilt(SolverKind kind) const;
 
  private:
-  void computeWeights(int frame, const FrameCosts& costs, const FrameSolution* previous, FrameSolution& out) const;
+  /// The pose pairs' weights fitted to the frame's costs (held from `previous` where the patch saw nothing).
+  void fitPairWeights(const FrameCosts& costs, const FrameSolution* previous, FeatureWeights& pairs) const;
+  /// BP or independent labels, their weights and energy.
+  FrameSolution solvePairFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
+                               SolveVisitor* visitor);
   FrameSolution solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const;
   FrameSolution solvePoseSetFrame(int frame, const FrameSolution* previous, const SolveParams& params,
                                   SolveVisitor* visitor);
-  const Rig& rig_;
-  const Take& take_;
+  std::shared_ptr<const FrameCosts> frameCosts(int frame, int threads);
+  int threadCount() const;
+
+  std::shared_ptr<const Rig> rig_;
+  std::shared_ptr<const Take> take_;
   RetargetSetup setup_;
   std::vector<int> markerVertices_;
   std::vector<int> featureMarkers_;
@@ -186,26 +174,12 @@ class Retargeter {
   FeatureGraph graph_;
   std::unique_ptr<PatchCostModel> costs_;
   std::unique_ptr<Blender> blender_;
-  std::unique_ptr<GlobalSolver> global_;
-  std::unique_ptr<PoseSetSolver> poseSets_;
   std::vector<int> movingVertices_;  ///< Rig::movingVertices(), for pose curves
-  std::unique_ptr<PoseSetBlender> setBlender_;
-  std::unique_ptr<BlendRefit> refit_;
-
-  std::shared_ptr<const FrameCosts> frameCosts(int frame, int threads);
-  int threadCount() const;
-  mutable std::mutex cacheMutex_;
-  std::vector<std::shared_ptr<const FrameCosts>> cache_;
-  std::list<int> lru_;                           ///< cached frames, most recently used first
-  std::vector<std::list<int>::iterator> lruAt_;  ///< per frame: its place in lru_ (valid while cached)
-  std::shared_ptr<const FrameCosts> oversized_;  ///< the last frame too large for the cap, and its index
-  int oversizedFrame_ = -1;
-  std::vector<std::vector<float>> spareUnary_;  ///< unary buffers of evicted frames, reused by the next frames
-  void recycle(std::shared_ptr<const FrameCosts>& costs);  ///< drops a cache entry, keeping its buffer if unshared
-  long evictions_ = 0;
-  size_t cachedBytes_ = 0;
-  double unaryMs_ = 0.0;
-  int unaryFrames_ = 0;
+  UnaryCache cache_;
+  Lazy<GlobalSolver> global_;
+  Lazy<PoseSetSolver> poseSets_;
+  Lazy<PoseSetBlender> setBlender_;
+  Lazy<BlendRefit> refit_;
 };
 
 }  // namespace blendmap::core

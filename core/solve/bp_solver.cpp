@@ -11,6 +11,7 @@
 #include "core/math/kernels.h"
 #include "core/solve/bp_message.h"
 #include "core/util/error.h"
+#include "core/util/parallel_for.h"
 
 namespace blendmap::core {
 
@@ -158,9 +159,8 @@ size_t BpSolver::memoryBytes() const {
 }
 
 int BpSolver::effectiveThreads() const {
-  if (options_.threads > 0) return std::min(options_.threads, 256);
-  if (graph_.numFeatures() < kAutoThreadFeatures) return 1;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (options_.threads <= 0 && graph_.numFeatures() < kAutoThreadFeatures) return 1;
+  return resolveThreads(options_.threads, 256);
 }
 
 double BpSolver::halfSweep(bool forward, float ks, int threads, int& ranOn) {

@@ -156,8 +156,8 @@ void resolve(benchmark::State& state, bool changeKs) {
     const double k = (n++ % 2) ? 0.1 : 0.12;
     (changeKs ? params.ks : params.kt) = k;
     const core::FrameSolution s = r.solveFrame(f, &base.frames[f - 1], params, visible.get());
-    sweeps += s.stats.sweeps;
-    benchmark::DoNotOptimize(s.weights.labels.data());
+    sweeps += s.iterations();
+    benchmark::DoNotOptimize(s.pairs().labels.data());
   }
   state.counters["mean_sweeps"] = sweeps / std::max<long>(1, n);
   state.SetLabel(std::string("frame ") + std::to_string(f) +
@@ -226,7 +226,7 @@ void BM_UnaryThroughRetargeter(benchmark::State& state) {
   core::RetargetSetup setup;
   setup.unaryCacheBytes = 0;  // every frame computed afresh
   setup.threads = 1;
-  core::Retargeter r(b.rig, b.take100.take, b.take100.map.vertices, setup);
+  core::Retargeter r(b.rig, std::make_shared<const core::Take>(b.take100.take), b.take100.map.vertices, setup);
   const int nf = benchFrames();
   for (auto _ : state)
     for (int f = 0; f < nf; ++f) benchmark::DoNotOptimize(r.frameCosts(f)->unary.data());

@@ -41,11 +41,12 @@ BenchData& benchData() {
                 << " were not found (set BLENDMAP_SHARED_DATA to the data folder).\n";
       std::exit(2);
     }
-    d->rig = core::loadRig(rigDir);
+    d->rig = std::make_shared<const core::Rig>(core::loadRig(rigDir));
     const core::LiveLinkTake ll = core::readLiveLinkCsv(curves, 60.0);
-    d->curves = core::bindLiveLink(ll, d->rig).weights;
-    d->take100 = core::synthesize(d->rig, d->curves, takeOptions());
-    d->retargeter100 = std::make_unique<core::Retargeter>(d->rig, d->take100.take, d->take100.map.vertices);
+    d->curves = core::bindLiveLink(ll, *d->rig).weights;
+    d->take100 = core::synthesize(*d->rig, d->curves, takeOptions());
+    d->retargeter100 = std::make_unique<core::Retargeter>(d->rig, std::make_shared<const core::Take>(d->take100.take),
+                                                          d->take100.map.vertices);
     return d;
   }();
   return *data;
@@ -56,16 +57,17 @@ DenseData& denseData() {
     BenchData& b = benchData();
     auto* d = new DenseData;
     core::SynthOptions o = takeOptions();
-    o.markerVertices = core::parseVertexRanges("0-9408", b.rig.numVertices());
+    o.markerVertices = core::parseVertexRanges("0-9408", b.rig->numVertices());
     o.nameByVertex = true;
     const int performance = 30;
-    d->take = core::synthesize(b.rig, b.curves.topRows(performance), o);
+    d->take = core::synthesize(*b.rig, b.curves.topRows(performance), o);
     core::RetargetSetup setup;
     setup.graph.kind = core::GraphKind::MeshEdges;
     setup.blend.ownVertex = true;
     setup.threads = 2;
     setup.unaryCacheBytes = size_t(1) << 30;
-    d->retargeter = std::make_unique<core::Retargeter>(b.rig, d->take.take, d->take.map.vertices, setup);
+    d->retargeter = std::make_unique<core::Retargeter>(b.rig, std::make_shared<const core::Take>(d->take.take),
+                                                       d->take.map.vertices, setup);
     return d;
   }();
   return *data;

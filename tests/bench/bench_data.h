@@ -16,8 +16,8 @@ namespace blendmap::bench {
 
 struct BenchData {
   std::string dataDir;
-  core::Rig rig;
-  Eigen::MatrixXd curves;  ///< Live Link frames by rig poses
+  std::shared_ptr<const core::Rig> rig;  ///< shared by every Retargeter of the benchmarks
+  Eigen::MatrixXd curves;                ///< Live Link frames by rig poses
   core::SynthResult take100;
   std::unique_ptr<core::Retargeter> retargeter100;  ///< default setup (geodesic graph), unaries not precomputed
 };

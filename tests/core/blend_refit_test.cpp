@@ -8,6 +8,7 @@
 
 #include "core/pipeline/evaluation.h"
 #include "core/retarget/retargeter.h"
+#include "support/test_support.h"
 
 using namespace blendmap::core;
 
@@ -76,7 +77,7 @@ TEST(BlendRefit, LowersMarkerErrorKeepsSetsAndBounds) {
   setup.alignment.stabilize = false;
   for (SetBlendMode mode : {SetBlendMode::Partition, SetBlendMode::PerPose}) {
     setup.poseBlend.mode = mode;
-    Retargeter r(rig, take, vertices, setup);
+    Retargeter r(blendmap::test::shared(rig), blendmap::test::shared(take), vertices, setup);
     SolveParams p;
     p.solver = SolverKind::PoseSets;
     p.sets.setSize = 3;
@@ -88,8 +89,10 @@ TEST(BlendRefit, LowersMarkerErrorKeepsSetsAndBounds) {
     const Evaluation e0 = evaluate(r, plain, nullptr), e1 = evaluate(r, refit, nullptr);
     EXPECT_LE(e1.metrics.markerRms, e0.metrics.markerRms * (1 + 1e-6) + 1e-9);
     for (int f = 0; f < r.numFrames(); ++f) {
-      for (int i = 0; i < r.numFeatures(); ++i) EXPECT_EQ(plain.frames[f].sets.mask(i), refit.frames[f].sets.mask(i));
-      for (float w : refit.frames[f].sets.weights) EXPECT_TRUE(w >= 0.0f && w <= 1.0f);
+      for (int i = 0; i < r.numFeatures(); ++i)
+        EXPECT_EQ(std::get<PoseSetFrame>(plain.frames[f]).sets.mask(i),
+                  std::get<PoseSetFrame>(refit.frames[f]).sets.mask(i));
+      for (float w : std::get<PoseSetFrame>(refit.frames[f]).sets.weights) EXPECT_TRUE(w >= 0.0f && w <= 1.0f);
     }
   }
 }
@@ -100,7 +103,7 @@ TEST(BlendRefit, TemporalTermHoldsTheWeightsOfKeptPoses) {
   const Take take = sheetTake(rig, vertices);
   RetargetSetup setup;
   setup.alignment.stabilize = false;
-  Retargeter r(rig, take, vertices, setup);
+  Retargeter r(blendmap::test::shared(rig), blendmap::test::shared(take), vertices, setup);
   SolveParams p;
   p.solver = SolverKind::PoseSets;
   p.sets.setSize = 3;
@@ -112,9 +115,11 @@ TEST(BlendRefit, TemporalTermHoldsTheWeightsOfKeptPoses) {
   int kept = 0;
   for (int f = 2; f < r.numFrames(); ++f)
     for (int i = 0; i < r.numFeatures(); ++i) {
-      if (s.frames[f].sets.mask(i) != s.frames[f - 1].sets.mask(i)) continue;
+      if (std::get<PoseSetFrame>(s.frames[f]).sets.mask(i) != std::get<PoseSetFrame>(s.frames[f - 1]).sets.mask(i))
+        continue;
       for (int q = 0; q < 3; ++q)
-        EXPECT_NEAR(s.frames[f].sets.weights[3 * i + q], s.frames[f - 1].sets.weights[3 * i + q], 1e-3);
+        EXPECT_NEAR(std::get<PoseSetFrame>(s.frames[f]).sets.weights[3 * i + q],
+                    std::get<PoseSetFrame>(s.frames[f - 1]).sets.weights[3 * i + q], 1e-3);
       ++kept;
     }
   EXPECT_GT(kept, 0);
@@ -127,7 +132,7 @@ TEST(PoseSetBlender, ConsensusMovesPartsWithoutFeatures) {
   RetargetSetup setup;
   setup.alignment.stabilize = false;
   setup.poseBlend.consensusOffSurface = true;
-  Retargeter r(rig, take, vertices, setup);
+  Retargeter r(blendmap::test::shared(rig), blendmap::test::shared(take), vertices, setup);
   const int tooth = 14 * 14;
   EXPECT_TRUE(r.poseSetBlender().offSurface(tooth));
   EXPECT_FALSE(r.poseSetBlender().offSurface(vertices[3]));

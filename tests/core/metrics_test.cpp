@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/formats/rig.h"
+#include "core/metrics/frame_metrics.h"
 #include "core/metrics/metrics.h"
 #include "core/model/feature_graph.h"
 #include "core/model/label_set.h"
@@ -54,6 +55,54 @@ TEST(Metrics, LabelMetricsEdgeCases) {
   labelMetrics({{labels.index(0, 1)}, {labels.index(0, 2)}}, graphFromEdges(1, {}), labels, share);
   EXPECT_EQ(share.labelFlips, 1.0);
   EXPECT_EQ(share.posesPerFrame, 2.0);
+}
+
+TEST(FrameMetrics, LabelsAndSetsByHand) {
+  const LabelSet labels(4);
+  const std::vector<int> before = {labels.index(0, 1), labels.index(1, 2), labels.index(2, 3)};
+  const std::vector<int> now = {labels.index(0, 1), labels.index(0, 1), labels.index(2, 3)};
+  FrameMetrics m;
+  measureLabels(now, &before, labels, m);
+  EXPECT_EQ(m.flips, 1);
+  EXPECT_EQ(m.poses, 4) << "poses 0, 1, 2, 3";
+  EXPECT_EQ(m.poseSets, 2);
+  measureLabels(now, nullptr, labels, m);
+  EXPECT_EQ(m.flips, 0) << "a first frame has no flips";
+  // The same frames as pose masks give the same numbers.
+  auto masks = [&](const std::vector<int>& t) {
+    std::vector<uint64_t> out;
+    for (int l : t) out.push_back((uint64_t(1) << labels.poseA(l)) | (uint64_t(1) << labels.poseB(l)));
+    return out;
+  };
+  const std::vector<uint64_t> mb = masks(before), mn = masks(now);
+  FrameMetrics s;
+  measureSetLabels(mn, &mb, s);
+  EXPECT_EQ(s.flips, 1);
+  EXPECT_EQ(s.poses, 4);
+  EXPECT_EQ(s.poseSets, 2);
+}
+
+TEST(FrameMetrics, MarkersApartFromHeldOutAndDenseByHand) {
+  // Markers at vertices 2, 0, 1; marker 1 held out, marker 2 missing.
+  Eigen::MatrixXd output(3, 3), targets(3, 3), truth(3, 3), neutral = Eigen::MatrixXd::Zero(3, 3);
+  output << 0, 0, 0, 1, 0, 0, 2, 0, 0;
+  targets << 2, 3, 0, 0, 0, 4, NAN, NAN, NAN;
+  truth << 0, 1, 0, 1, 0, 0, 2, 0, 2;
+  FrameMetrics m;
+  measureMarkers(output, targets, {2, 0, 1}, {false, true, false}, m);
+  EXPECT_EQ(m.markerCount, 1);
+  EXPECT_DOUBLE_EQ(m.markerSq, 9.0);
+  EXPECT_EQ(m.heldoutCount, 1);
+  EXPECT_DOUBLE_EQ(m.heldoutSq, 16.0);
+  EXPECT_FLOAT_EQ(m.markerError[0], 3.0f);
+  EXPECT_FLOAT_EQ(m.markerError[1], 4.0f);
+  EXPECT_TRUE(std::isnan(m.markerError[2]));
+  EXPECT_DOUBLE_EQ(m.markerRms(), 3.0);
+  EXPECT_EQ(m.denseRms(), -1.0) << "no truth measured yet";
+  measureDense(output, truth, neutral, {0, 2}, m);  // vertex 1 does not move
+  EXPECT_EQ(m.denseCount, 2);
+  EXPECT_DOUBLE_EQ(m.denseSq, 1.0 + 4.0);
+  EXPECT_DOUBLE_EQ(m.nothingSq, 1.0 + 8.0);
 }
 
 TEST(Metrics, DenseRmsJitterAndMarkersByHand) {

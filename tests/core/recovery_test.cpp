@@ -28,6 +28,7 @@
 #include "core/retarget/retargeter.h"
 #include "support/grid_rig.h"
 #include "support/oracles.h"
+#include "support/test_support.h"
 
 namespace blendmap::core {
 namespace {
@@ -200,7 +201,7 @@ Identifiability identifiability(const Scene& s, const Retargeter& r, int i, int 
 
 TEST(Recovery, CleanTakeRecoversLabelsAndWeights) {
   const Scene s = makeScene(0.0, 1);
-  Retargeter r(s.rig, s.take, s.markerVertices, rigSpaceSetup());
+  Retargeter r(test::shared(s.rig), test::shared(s.take), s.markerVertices, rigSpaceSetup());
   ASSERT_EQ(r.numFeatures(), static_cast<int>(s.markerVertices.size()));
   EXPECT_NEAR(r.costs().sigma2(), explicitSigma2(s.rig, r.featureVertices()), 1e-12 * r.costs().sigma2());
   const LabelSet& labels = r.labels();
@@ -227,26 +228,26 @@ TEST(Recovery, CleanTakeRecoversLabelsAndWeights) {
       // The data were generated from the true pair: its unary is 0 (float rounding aside).
       const auto costs = r.frameCosts(f);
       EXPECT_LT(costs->unary[static_cast<size_t>(i) * labels.size() + trueLabel], 1e-5) << "f " << f << " i " << i;
-      bpPureCorrect += bps.frames[f].weights.labels[i] == trueLabel;
+      bpPureCorrect += bps.frames[f].pairs().labels[i] == trueLabel;
       if (id.margin > 1e-3) {
         ++identifiable;
-        EXPECT_EQ(ind.frames[f].weights.labels[i], trueLabel) << "independent, frame " << f << " feature " << i;
+        EXPECT_EQ(ind.frames[f].pairs().labels[i], trueLabel) << "independent, frame " << f << " feature " << i;
         if (id.conditioning > 0.05) {
           ++weightChecks;
-          EXPECT_NEAR(ind.frames[f].weights.wa[i], truth.wa, 2e-3) << "frame " << f << " feature " << i;
-          EXPECT_NEAR(ind.frames[f].weights.wb[i], truth.wb, 2e-3) << "frame " << f << " feature " << i;
+          EXPECT_NEAR(ind.frames[f].pairs().wa[i], truth.wa, 2e-3) << "frame " << f << " feature " << i;
+          EXPECT_NEAR(ind.frames[f].pairs().wb[i], truth.wb, 2e-3) << "frame " << f << " feature " << i;
         }
       }
       if (id.bpProvable) {
         ++bpProvable;
-        EXPECT_EQ(bps.frames[f].weights.labels[i], trueLabel) << "BP k = 0.1, frame " << f << " feature " << i;
+        EXPECT_EQ(bps.frames[f].pairs().labels[i], trueLabel) << "BP k = 0.1, frame " << f << " feature " << i;
       }
       if (identifiability(s, r, i, f, bpWeak.ks, bpWeak.kt).bpProvable) {
         ++bpWeakProvable;
-        EXPECT_EQ(bpw.frames[f].weights.labels[i], trueLabel) << "BP k = 0.01, frame " << f << " feature " << i;
+        EXPECT_EQ(bpw.frames[f].pairs().labels[i], trueLabel) << "BP k = 0.01, frame " << f << " feature " << i;
         if (id.conditioning > 0.05) {
-          EXPECT_NEAR(bpw.frames[f].weights.wa[i], truth.wa, 2e-3);
-          EXPECT_NEAR(bpw.frames[f].weights.wb[i], truth.wb, 2e-3);
+          EXPECT_NEAR(bpw.frames[f].pairs().wa[i], truth.wa, 2e-3);
+          EXPECT_NEAR(bpw.frames[f].pairs().wb[i], truth.wb, 2e-3);
         }
       }
     }
@@ -262,12 +263,12 @@ TEST(Recovery, CleanTakeRecoversLabelsAndWeights) {
       truthLabels[i] = labels.index(t.a, t.b);
     }
     const std::vector<int> none;
-    const std::vector<int>& prev = f > 0 ? bps.frames[f - 1].weights.labels : none;
+    const std::vector<int>& prev = f > 0 ? bps.frames[f - 1].pairs().labels : none;
     const float* u = r.frameCosts(f)->unary.data();
-    const double eb = frameEnergy(labels, r.graph(), u, bps.frames[f].weights.labels, prev, bp.ks, bp.kt).total();
+    const double eb = frameEnergy(labels, r.graph(), u, bps.frames[f].pairs().labels, prev, bp.ks, bp.kt).total();
     const double et = frameEnergy(labels, r.graph(), u, truthLabels, prev, bp.ks, bp.kt).total();
     EXPECT_LE(eb, et + 1e-4) << "frame " << f;
-    EXPECT_NEAR(eb, bps.frames[f].energy.total(), 1e-9) << "the reported energy is the energy of the labels";
+    EXPECT_NEAR(eb, bps.frames[f].energy().total(), 1e-9) << "the reported energy is the energy of the labels";
     bpBelowTruth += eb < et - 1e-4;
   }
   const int samples = (kFrames - 1) * r.numFeatures();
@@ -289,7 +290,7 @@ TEST(Recovery, NoisyTakeBpFlipsLessThanIndependent) {
   const double sigma = std::sqrt(explicitSigma2(clean.rig, clean.markerVertices));
   for (double fraction : {0.03, 0.08}) {
     const Scene s = makeScene(fraction * sigma, 77);
-    Retargeter r(s.rig, s.take, s.markerVertices, rigSpaceSetup());
+    Retargeter r(test::shared(s.rig), test::shared(s.take), s.markerVertices, rigSpaceSetup());
     SolveParams independent;
     independent.solver = SolverKind::Independent;
     SolveParams bp;
@@ -297,8 +298,8 @@ TEST(Recovery, NoisyTakeBpFlipsLessThanIndependent) {
     const TakeSolution ind = r.solve(independent), bps = r.solve(bp);
     std::vector<std::vector<int>> li, lb;
     for (int f = 0; f < kFrames; ++f) {
-      li.push_back(ind.frames[f].weights.labels);
-      lb.push_back(bps.frames[f].weights.labels);
+      li.push_back(ind.frames[f].pairs().labels);
+      lb.push_back(bps.frames[f].pairs().labels);
     }
     TakeMetrics mi, mb;
     labelMetrics(li, r.graph(), r.labels(), mi);
@@ -375,7 +376,7 @@ void checkUnaryAgainstDense(const Rig& rig, const std::vector<int>& fv, const Fe
 
 TEST(Recovery, PatchCostUnaryMatchesDenseComputation) {
   const Scene s = makeScene(0.0, 1);
-  Retargeter r(s.rig, s.take, s.markerVertices, rigSpaceSetup());
+  Retargeter r(test::shared(s.rig), test::shared(s.take), s.markerVertices, rigSpaceSetup());
   const std::vector<int>& fv = r.featureVertices();
   Rng rng(3);
   // A frame of the take, a random displacement, and the same with missing markers (NaN rows, one patch emptied).

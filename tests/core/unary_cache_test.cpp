@@ -9,6 +9,7 @@
 #include "core/model/patch_costs.h"
 #include "core/retarget/retargeter.h"
 #include "support/grid_rig.h"
+#include "support/test_support.h"
 
 namespace blendmap::core {
 namespace {
@@ -24,21 +25,9 @@ Scene makeScene(int frames = 12) {
   Scene s;
   s.options.poses = 6;
   s.rig = test::makeGridRig(s.options);
-  for (int r = 1; r < s.options.rows; r += 4)
-    for (int c = 1; c < s.options.cols; c += 4) s.markers.push_back(test::gridVertex(s.options, r, c));
+  s.markers = test::gridLattice(s.options, 4);
+  s.take = test::makeGridTake(s.rig, s.markers, frames, 41);
   s.take.source = "cache-test";
-  for (int v : s.markers) s.take.markerNames.push_back("v" + std::to_string(v));
-  test::Rng rng(41);
-  for (int f = 0; f < frames; ++f) {
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(s.rig.numPoses());
-    if (f > 0)
-      for (int p = 0; p < s.rig.numPoses(); ++p) w[p] = rng.uniform(0.0, 0.4);
-    const Eigen::MatrixXd mesh = s.rig.evaluate(w);
-    Eigen::MatrixXd P(s.markers.size(), 3);
-    for (size_t m = 0; m < s.markers.size(); ++m) P.row(m) = mesh.row(s.markers[m]);
-    s.take.positions.push_back(P);
-    s.take.frameNumbers.push_back(f);
-  }
   return s;
 }
 
@@ -51,14 +40,15 @@ RetargetSetup setupWithCap(size_t cap, int threads = 1) {
 }
 
 size_t frameBytes(const Scene& s) {
-  Retargeter r(s.rig, s.take, s.markers, setupWithCap(size_t(1) << 30));
+  Retargeter r(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(size_t(1) << 30));
   return r.frameCosts(0)->bytes();
 }
 
 TEST(UnaryCache, EvictsTheLeastRecentlyUsedFrame) {
   const Scene s = makeScene();
   const size_t bytes = frameBytes(s);
-  Retargeter r(s.rig, s.take, s.markers, setupWithCap(3 * bytes + bytes / 2));  // room for three frames
+  Retargeter r(test::shared(s.rig), test::shared(s.take), s.markers,
+               setupWithCap(3 * bytes + bytes / 2));  // room for three frames
   for (int f : {0, 1, 2}) r.frameCosts(f);
   EXPECT_EQ(r.unaryFramesComputed(), 3);
   EXPECT_EQ(r.cachedBytes(), 3 * bytes);
@@ -80,13 +70,13 @@ TEST(UnaryCache, EvictsTheLeastRecentlyUsedFrame) {
   auto held = r.frameCosts(0);
   for (int f : {4, 5, 6}) r.frameCosts(f);
   EXPECT_FALSE(r.isCached(0));
-  Retargeter fresh(s.rig, s.take, s.markers, setupWithCap(size_t(1) << 30));
+  Retargeter fresh(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(size_t(1) << 30));
   EXPECT_EQ(held->unary, fresh.frameCosts(0)->unary);
 }
 
 TEST(UnaryCache, FrameLargerThanTheCapIsNotCachedNorComputedTwice) {
   const Scene s = makeScene();
-  Retargeter r(s.rig, s.take, s.markers, setupWithCap(frameBytes(s) / 2));
+  Retargeter r(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(frameBytes(s) / 2));
   auto a = r.frameCosts(3);
   auto b = r.frameCosts(3);
   EXPECT_EQ(a.get(), b.get());
@@ -101,7 +91,7 @@ TEST(UnaryCache, FrameLargerThanTheCapIsNotCachedNorComputedTwice) {
 TEST(UnaryCache, PrecomputeStopsAtTheCap) {
   const Scene s = makeScene(20);
   const size_t bytes = frameBytes(s);
-  Retargeter r(s.rig, s.take, s.markers, setupWithCap(5 * bytes + bytes / 2, 2));
+  Retargeter r(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(5 * bytes + bytes / 2, 2));
   r.precompute();
   EXPECT_LE(r.cachedBytes(), 5 * bytes + bytes / 2);
   EXPECT_LE(r.unaryFramesComputed(), 7) << "two threads may each compute one frame past the cap";
@@ -112,24 +102,24 @@ TEST(UnaryCache, AnyCapGivesTheSameSolveAndComputesEachFrameOnce) {
   const Scene s = makeScene(16);
   const size_t bytes = frameBytes(s);
   SolveParams params;
-  Retargeter big(s.rig, s.take, s.markers, setupWithCap(size_t(1) << 30));
+  Retargeter big(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(size_t(1) << 30));
   const TakeSolution ref = big.solve(params);
   for (size_t cap : {size_t(0), bytes / 2, 2 * bytes, 5 * bytes}) {
-    Retargeter r(s.rig, s.take, s.markers, setupWithCap(cap));
+    Retargeter r(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(cap));
     const TakeSolution sol = r.solve(params);
     EXPECT_EQ(r.unaryFramesComputed(), s.take.numFrames()) << "cap " << cap;
     ASSERT_EQ(sol.frames.size(), ref.frames.size());
     for (size_t f = 0; f < sol.frames.size(); ++f) {
-      EXPECT_EQ(sol.frames[f].weights.labels, ref.frames[f].weights.labels) << "cap " << cap << " frame " << f;
-      EXPECT_EQ(sol.frames[f].energy.total(), ref.frames[f].energy.total());
+      EXPECT_EQ(sol.frames[f].pairs().labels, ref.frames[f].pairs().labels) << "cap " << cap << " frame " << f;
+      EXPECT_EQ(sol.frames[f].energy().total(), ref.frames[f].energy().total());
     }
   }
 }
 
 TEST(UnaryCache, ThreadsGiveTheSameCosts) {
   const Scene s = makeScene(10);
-  Retargeter one(s.rig, s.take, s.markers, setupWithCap(size_t(1) << 30, 1));
-  Retargeter three(s.rig, s.take, s.markers, setupWithCap(size_t(1) << 30, 3));
+  Retargeter one(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(size_t(1) << 30, 1));
+  Retargeter three(test::shared(s.rig), test::shared(s.take), s.markers, setupWithCap(size_t(1) << 30, 3));
   one.precompute();
   three.precompute();
   for (int f = 0; f < s.take.numFrames(); ++f) EXPECT_EQ(one.frameCosts(f)->unary, three.frameCosts(f)->unary);
@@ -151,6 +141,46 @@ TEST(UnaryCache, ThreadsGiveTheSameCosts) {
   model.unary(frame, a.data(), 1);
   model.unary(frame, b.data(), 5);
   EXPECT_EQ(a, b);
+}
+
+// The cache class on its own, with costs that are just numbers: frame f's unary holds f * 1000 + k.
+struct FakeCosts {
+  std::vector<size_t> capacityOnEntry;  ///< per computation: the buffer's capacity handed to compute (0: fresh)
+  UnaryCache::Compute compute() {
+    return [this](int f, FrameCosts& out) {
+      capacityOnEntry.push_back(out.unary.capacity());
+      out.unary.resize(1000);
+      for (int k = 0; k < 1000; ++k) out.unary[k] = static_cast<float>(f * 1000 + k);
+    };
+  }
+};
+
+TEST(UnaryCache, ReusesTheBuffersOfEvictedFramesNobodyHolds) {
+  FakeCosts fake;
+  UnaryCache cache(10, 2 * 1000 * sizeof(float));  // room for two frames
+  cache.get(0, fake.compute());
+  cache.get(1, fake.compute());
+  const std::shared_ptr<const FrameCosts> held = cache.get(1, fake.compute());  // a hit: 0 is now the oldest
+  EXPECT_EQ(cache.framesComputed(), 2);
+  cache.get(2, fake.compute());  // evicts 0, whose buffer nobody holds
+  EXPECT_FALSE(cache.contains(0));
+  cache.get(3, fake.compute());  // gets 0's buffer; evicts 1, which `held` still holds
+  EXPECT_FALSE(cache.contains(1));
+  cache.get(4, fake.compute());  // so this one gets a fresh buffer
+  ASSERT_EQ(fake.capacityOnEntry.size(), 5u);
+  EXPECT_EQ(fake.capacityOnEntry[0], 0u);
+  EXPECT_EQ(fake.capacityOnEntry[1], 0u);
+  EXPECT_EQ(fake.capacityOnEntry[2], 0u);
+  EXPECT_GE(fake.capacityOnEntry[3], 1000u) << "frame 3 reuses evicted frame 0's buffer";
+  EXPECT_EQ(fake.capacityOnEntry[4], 0u) << "frame 1's buffer was still held: not reused";
+  for (int k = 0; k < 1000; ++k) ASSERT_EQ(held->unary[k], static_cast<float>(1000 + k)) << "held costs intact";
+  for (int f : {3, 4}) {
+    const auto c = cache.get(f, fake.compute());
+    for (int k = 0; k < 1000; ++k) ASSERT_EQ(c->unary[k], static_cast<float>(f * 1000 + k)) << "frame " << f;
+  }
+  EXPECT_EQ(cache.framesComputed(), 5);
+  EXPECT_EQ(cache.evictions(), 3) << "0, 1 and 2";
+  EXPECT_EQ(cache.bytes(), 2 * 1000 * sizeof(float));
 }
 
 }  // namespace

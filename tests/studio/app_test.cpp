@@ -201,7 +201,7 @@ TEST(StudioApp, LegendCountsWhatTheViewportShows) {
     std::map<int, double> area;
     double total = 0;
     for (int v : d.faceVertices)
-      if (vis[v] && d.owner[v] >= 0) area[sol.weights.labels[d.owner[v]]] += d.vertexArea[v], total += d.vertexArea[v];
+      if (vis[v] && d.owner[v] >= 0) area[sol.pairs().labels[d.owner[v]]] += d.vertexArea[v], total += d.vertexArea[v];
     const auto& legend = app.model().bp.legend;
     ASSERT_EQ(legend.size(), area.size()) << what;
     double sum = 0;

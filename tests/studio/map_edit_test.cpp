@@ -70,6 +70,8 @@ TEST(MapEdit, RemapRebuildsWithTheNewVertexUndoesAndSavesARoundTrip) {
   app.setViewRects({{0, 0, 800, 600}});
   studio::Document* d0 = app.document();
   ASSERT_NE(d0, nullptr);
+  const core::Rig* rig0 = &d0->rig;
+  const core::Take* take0 = &d0->take;
   const int m = 5;
   const int oldVertex = d0->markerVertices[m];
   const int newVertex = nearbyFreeVertex(*d0, m);
@@ -85,6 +87,10 @@ TEST(MapEdit, RemapRebuildsWithTheNewVertexUndoesAndSavesARoundTrip) {
   studio::Document* d1 = app.document();
   ASSERT_NE(d1, nullptr);
   EXPECT_NE(d1, d0) << "a new document (and Retargeter) for the edited map";
+  EXPECT_EQ(&d1->rig, rig0) << "the rebuilt document shares the rig, it does not copy it";
+  EXPECT_EQ(&d1->take, take0) << "and the take";
+  EXPECT_EQ(&d1->retargeter->rig(), rig0);
+  EXPECT_EQ(&d1->retargeter->take(), take0);
   EXPECT_EQ(d1->markerVertices[m], newVertex);
   EXPECT_EQ(d1->retargeter->markerVertices()[m], newVertex);
   const int f = featureOf(*d1->retargeter, m);

@@ -10,6 +10,7 @@
 #include "app/studio/face_coloring.h"
 #include "app/studio/inspector.h"
 #include "app/studio/solve_scheduler.h"
+#include "core/pipeline/evaluation.h"
 #include "core/util/error.h"
 
 using namespace blendmap;
@@ -30,7 +31,7 @@ studio::Document* DemoDocument::doc_ = nullptr;
 
 std::vector<std::vector<int>> labelsOf(const core::TakeSolution& s) {
   std::vector<std::vector<int>> out;
-  for (const auto& f : s.frames) out.push_back(f.weights.labels);
+  for (const auto& f : s.frames) out.push_back(f.pairs().labels);
   return out;
 }
 }  // namespace
@@ -74,6 +75,36 @@ TEST_F(DemoDocument, SynchronousPassMatchesAPlainCausalSolve) {
   EXPECT_GT(stats[1].markerCount, 0);
   EXPECT_GT(stats[1].denseCount, 0) << "truth gives dense statistics";
   EXPECT_EQ(stats[1].meanWeights.size(), doc_->rig.numPoses());
+}
+
+TEST_F(DemoDocument, FrameStatsAreTheReportsPerFrameMetrics) {
+  // The studio's per-frame numbers and report.json's are one computation (core/metrics/frame_metrics.h): equal, not
+  // close, for the paper's solver and for pose sets (whose flips count sets, not their dominant pairs).
+  for (core::SolverKind kind : {core::SolverKind::Bp, core::SolverKind::PoseSets}) {
+    studio::SchedulerOptions o;
+    o.background = false;
+    o.baseline = false;
+    studio::SolveScheduler s(*doc_, o);
+    core::SolveParams p;
+    p.solver = kind;
+    s.setParams(p, 0);
+    core::TakeSolution sol;
+    ASSERT_TRUE(s.completeSolution(false, sol));
+    std::vector<ui::FrameStatus> status;
+    std::vector<studio::FrameStats> stats;
+    s.snapshot(false, status, stats);
+    const core::Evaluation ev = core::evaluate(*doc_->retargeter, sol, &doc_->truth);
+    const core::TakeMetrics& m = ev.metrics;
+    ASSERT_EQ(stats.size(), m.frameMarkerRms.size());
+    for (size_t f = 0; f < stats.size(); ++f) {
+      const std::string what = core::solverName(kind) + " frame " + std::to_string(f);
+      ASSERT_EQ(stats[f].markerRms(), m.frameMarkerRms[f]) << what;
+      ASSERT_EQ(stats[f].denseRms(), m.frameDenseRms[f]) << what;
+      ASSERT_EQ(stats[f].flips, m.frameFlips[f]) << what;
+      ASSERT_EQ(stats[f].poses, m.framePoses[f]) << what;
+      ASSERT_EQ(stats[f].meanWeights, ev.curves.row(static_cast<Eigen::Index>(f)).transpose().cast<float>()) << what;
+    }
+  }
 }
 
 TEST_F(DemoDocument, BackgroundPassIsCancelledAndRestartedByTheNextChange) {
@@ -143,7 +174,7 @@ TEST_F(DemoDocument, PoseSetColouringAndLegendAgree) {
   const auto legend = studio::poseSetLegend(*doc_, f.solution, palette);
   std::set<std::tuple<float, float, float>> colours;
   for (int v : doc_->faceVertices) {
-    const palette::Color want = palette.color(f.solution.weights.labels[doc_->owner[v]]);
+    const palette::Color want = palette.color(f.solution.pairs().labels[doc_->owner[v]]);
     ASSERT_EQ(Eigen::RowVector3f(c.colors.row(v)), studio::colorRow(want)) << "vertex " << v;
     colours.insert({want[0], want[1], want[2]});
   }
@@ -213,7 +244,7 @@ TEST_F(DemoDocument, InspectorListsTheChosenSetAndCheaperOrCloseAlternatives) {
   EXPECT_EQ(chosen, 1);
   auto costs = doc_->retargeter->frameCosts(200);
   const int L = doc_->labels().size();
-  const int label = f.solution.weights.labels[3];
+  const int label = f.solution.pairs().labels[3];
   for (const auto& a : m.alternatives)
     if (a.chosen) {
       EXPECT_FLOAT_EQ(static_cast<float>(a.dataCost), costs->unary[3 * L + label]);

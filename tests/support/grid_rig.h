@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/formats/rig.h"
+#include "core/formats/take.h"
 #include "support/oracles.h"
 
 namespace blendmap::test {
@@ -75,6 +76,27 @@ inline core::Rig makeGridRig(const GridRigOptions& o = {}) {
     rig.deltas.push_back(d);
   }
   return rig;
+}
+
+/// A take of the rig seen at `markers` (named v<index>, rig space): frame 0 the neutral, each later frame random pose
+/// weights in [0, maxWeight].
+inline core::Take makeGridTake(const core::Rig& rig, const std::vector<int>& markers, int frames, uint32_t seed,
+                               double maxWeight = 0.4) {
+  core::Take take;
+  take.source = "grid-take";
+  for (int v : markers) take.markerNames.push_back("v" + std::to_string(v));
+  Rng rng(seed);
+  for (int f = 0; f < frames; ++f) {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.numPoses());
+    if (f > 0)
+      for (int p = 0; p < rig.numPoses(); ++p) w[p] = rng.uniform(0.0, maxWeight);
+    const Eigen::MatrixXd mesh = rig.evaluate(w);
+    Eigen::MatrixXd P(markers.size(), 3);
+    for (size_t m = 0; m < markers.size(); ++m) P.row(static_cast<Eigen::Index>(m)) = mesh.row(markers[m]);
+    take.positions.push_back(P);
+    take.frameNumbers.push_back(f);
+  }
+  return take;
 }
 
 }  // namespace blendmap::test

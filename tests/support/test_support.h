@@ -2,12 +2,19 @@
 // Helpers shared by the test suites: temporary folders, running the CLI, locating ../shared/data.
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/util/error.h"
 
 namespace blendmap::test {
+
+/// A shared read-only copy of `value`, for APIs that share ownership of a rig or take (core::Retargeter).
+template <class T>
+std::shared_ptr<const T> shared(T value) {
+  return std::make_shared<const T>(std::move(value));
+}
 
 /// A fresh empty folder under the system temp dir, removed when the object goes away.
 class TempDir {
