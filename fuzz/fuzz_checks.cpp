@@ -160,9 +160,10 @@ void solveShort(const core::Rig& rig, const core::Take& take, std::vector<int> m
                 core::RetargetSetup setup = {}, core::SolveParams params = {}) {
   setup.threads = 1;
   params.bp.threads = 1;
-  core::Retargeter r(rig, take, std::move(markerVertices), setup);
+  core::Retargeter r(std::make_shared<const core::Rig>(rig), std::make_shared<const core::Take>(take),
+                     std::move(markerVertices), setup);
   core::TakeSolution s = r.solve(params);
-  if (!s.frames.empty() && s.frames.back().solved) {
+  if (!s.frames.empty() && s.frames.back().solved()) {
     r.blendFrame(s.frames.back());
     r.poseCurves(s.frames.back());
   }

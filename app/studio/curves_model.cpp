@@ -22,10 +22,10 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
     c.title = "weights of feature " + featureNames[i] + " (" + (showBaseline ? "independent" : "BP") + ")";
     std::vector<float> peak(P, 0.0f);
     for (const SolvedFrame& fr : shown)
-      if (fr.solution.solved) {
-        const int l = fr.solution.weights.labels[i];
-        peak[labels.poseA(l)] = std::max(peak[labels.poseA(l)], fr.solution.weights.wa[i] + 1e-6f);
-        peak[labels.poseB(l)] = std::max(peak[labels.poseB(l)], fr.solution.weights.wb[i] + 1e-6f);
+      if (fr.solution.solved()) {
+        const int l = fr.solution.pairs().labels[i];
+        peak[labels.poseA(l)] = std::max(peak[labels.poseA(l)], fr.solution.pairs().wa[i] + 1e-6f);
+        peak[labels.poseB(l)] = std::max(peak[labels.poseB(l)], fr.solution.pairs().wb[i] + 1e-6f);
       }
     std::vector<int> order;
     for (int p = 0; p < P; ++p)
@@ -37,9 +37,9 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
       std::vector<float> s(nf, kNaN);
       for (int f = 0; f < nf; ++f) {
         const auto& fs = shown[f].solution;
-        if (!fs.solved) continue;
-        const int l = fs.weights.labels[i];
-        s[f] = labels.poseA(l) == p ? fs.weights.wa[i] : (labels.poseB(l) == p ? fs.weights.wb[i] : 0.0f);
+        if (!fs.solved()) continue;
+        const int l = fs.pairs().labels[i];
+        s[f] = labels.poseA(l) == p ? fs.pairs().wa[i] : (labels.poseB(l) == p ? fs.pairs().wb[i] : 0.0f);
       }
       c.names.push_back(doc.rig.poseNames[p]);
       c.colors.push_back(palette::categorical(static_cast<int>(k)));
@@ -54,7 +54,7 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
   } else {
     std::vector<float> peak(P, 0.0f);
     for (const SolvedFrame& fr : primary)
-      if (fr.solution.solved && fr.stats.meanWeights.size() == P)
+      if (fr.solution.solved() && fr.stats.meanWeights.size() == P)
         for (int p = 0; p < P; ++p) peak[p] = std::max(peak[p], fr.stats.meanWeights[p]);
     for (int p = 0; p < P; ++p)
       if (peak[p] > 0) poses.push_back(p);
@@ -68,7 +68,7 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
       const std::vector<SolvedFrame>& src = which == 0 ? primary : baseline;
       std::vector<float> s(nf, kNaN);
       for (int f = 0; f < nf; ++f)
-        if (src[f].solution.solved && src[f].stats.meanWeights.size() == P) s[f] = src[f].stats.meanWeights[p];
+        if (src[f].solution.solved() && src[f].stats.meanWeights.size() == P) s[f] = src[f].stats.meanWeights[p];
       c.names.push_back(doc.rig.poseNames[p] + (poses.size() == 1 ? (which ? " (baseline)" : " (BP)") : ""));
       c.colors.push_back(palette::categorical(static_cast<int>(k + which)));
       c.series.push_back(std::move(s));

@@ -39,7 +39,7 @@ void inspectAt(Document& doc, const ViewSlot& slot, const render::OrbitCamera& c
   core::SolveParams p = params;
   if (slot.baseline) p.solver = core::SolverKind::Independent;
   inspector = inspectFeature(doc, slot.builtFrame, slot.current.solution,
-                             slot.previous.solved ? &slot.previous : nullptr, p, feature, &slot.current.stats);
+                             slot.previous.solved() ? &slot.previous : nullptr, p, feature, &slot.current.stats);
   inspector.what = what;
   inspector.solver = slot.baseline ? "independent" : core::solverName(params.solver);
   if (feature < 0) inspector.valid = marker >= 0;

@@ -26,7 +26,7 @@ std::vector<int> fillTimelineFrames(const Document& doc, const std::vector<Solve
   tl.fps = doc.take.fps;
   tl.frameNumbers = doc.take.frameNumbers;
   tl.status.resize(nf);
-  for (int f = 0; f < nf; ++f) tl.status[f] = primary[f].solution.solved ? primary[f].status : ui::FrameStatus::Stale;
+  for (int f = 0; f < nf; ++f) tl.status[f] = primary[f].solution.solved() ? primary[f].status : ui::FrameStatus::Stale;
   for (int f = 0; f < nf; ++f)
     if (primary[f].status == ui::FrameStatus::InProgress) tl.status[f] = ui::FrameStatus::InProgress;
   tl.energy.assign(nf, kNaN);
@@ -35,7 +35,7 @@ std::vector<int> fillTimelineFrames(const Document& doc, const std::vector<Solve
   std::vector<int> pops;
   const int popThreshold = std::max(1, static_cast<int>(std::ceil(0.05 * doc.numFeatures())));
   for (int f = 0; f < nf; ++f) {
-    if (!shown[f].solution.solved) continue;
+    if (!shown[f].solution.solved()) continue;
     tl.energy[f] = static_cast<float>(shown[f].stats.energy);
     tl.flips[f] = static_cast<float>(shown[f].stats.flips);
     tl.error[f] = static_cast<float>(shown[f].stats.markerRms());
@@ -52,8 +52,8 @@ ui::TakeMetricsModel takeMetrics(const Document& doc, const std::vector<SolvedFr
   double mSq = 0, dSq = 0, nSq = 0;
   long mN = 0, dN = 0;
   for (const SolvedFrame& fr : frames) {
-    if (!fr.solution.solved) break;
-    labels.push_back(fr.solution.weights.labels);
+    if (!fr.solution.solved()) break;
+    labels.push_back(fr.solution.pairs().labels);
     if (fr.status == ui::FrameStatus::Solved || baseline) ++t.solvedFrames;
     mSq += fr.stats.markerSq;
     mN += fr.stats.markerCount;

@@ -111,7 +111,7 @@ bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& 
     ColoringInputs in;
     in.doc = &doc;
     in.solution = &slot.current.solution;
-    in.previous = slot.previous.solved ? &slot.previous : nullptr;
+    in.previous = slot.previous.solved() ? &slot.previous : nullptr;
     in.stats = &slot.current.stats;
     in.mesh = &slot.mesh.positions;
     in.frame = frame;

@@ -14,7 +14,7 @@ namespace blendmap::bench {
 namespace {
 
 void BM_PolygonMeshIct(benchmark::State& state) {
-  const core::Rig& rig = benchData().rig;
+  const core::Rig& rig = *benchData().rig;
   for (auto _ : state) {
     core::PolygonMesh mesh(rig.neutral, rig.faceOffsets, rig.faceIndices);
     benchmark::DoNotOptimize(mesh.refusedFaces().size());
@@ -22,18 +22,18 @@ void BM_PolygonMeshIct(benchmark::State& state) {
 }
 
 void BM_MeshTopologyIct(benchmark::State& state) {
-  const core::Rig& rig = benchData().rig;
+  const core::Rig& rig = *benchData().rig;
   for (auto _ : state) benchmark::DoNotOptimize(core::buildMeshTopology(rig).neighbours.size());
 }
 
 void BM_TriangulateIct(benchmark::State& state) {
-  const core::Rig& rig = benchData().rig;
+  const core::Rig& rig = *benchData().rig;
   for (auto _ : state)
     benchmark::DoNotOptimize(core::triangulatePolygons(rig.neutral, rig.faceOffsets, rig.faceIndices).face.size());
 }
 
 void BM_VertexNormalsIctFloat(benchmark::State& state) {
-  const core::Rig& rig = benchData().rig;
+  const core::Rig& rig = *benchData().rig;
   using Points3f = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const Points3f p = rig.neutral.cast<float>();
   const std::vector<uint32_t> tris = core::triangulatePolygons(rig.neutral, rig.faceOffsets, rig.faceIndices).indices;
