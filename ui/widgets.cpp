@@ -26,7 +26,7 @@ std::string duration(double s) {
   return fmt("%.0f min", s / 60.0);
 }
 
-bool logParameter(const char* label, double* v, const char* help) {
+bool logParameter(const char* label, double* v, double typedMin, double typedMax, const char* help) {
   ImGui::PushID(label);
   bool changed = false;
   float f = static_cast<float>(std::max(*v, 1e-3));
@@ -38,8 +38,8 @@ bool logParameter(const char* label, double* v, const char* help) {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
   double typed = *v;
-  if (ImGui::InputDouble("##typed", &typed, 0.0, 0.0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) && typed >= 0.0 &&
-      typed <= 1e6) {
+  if (ImGui::InputDouble("##typed", &typed, 0.0, 0.0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+      typed >= typedMin && typed <= typedMax) {
     *v = typed;
     changed = true;
   }

@@ -20,8 +20,9 @@ std::string fmt(const char* f, double v);
 /// A duration for people: "850 ms", "12.5 s", "3 min"; "?" when negative (unknown).
 std::string duration(double seconds);
 
-/// k_s / k_t: a logarithmic slider and a typed entry beside it. True when the value changed.
-bool logParameter(const char* label, double* v, const char* help);
+/// k_s / k_t: a logarithmic slider (0.001 to 100) and a typed entry beside it that accepts [typedMin, typedMax]
+/// (the command line's range, core/retarget/solve_limits.h). True when the value changed.
+bool logParameter(const char* label, double* v, double typedMin, double typedMax, const char* help);
 
 /// Multi-series plot over frames with the current frame marked; click or drag to scrub (the frame under the mouse
 /// goes to `scrubTo`). `fixedUnit`: the y range is 0..1 instead of the series' range. Returns true on scrub.

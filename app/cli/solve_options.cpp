@@ -10,23 +10,53 @@ namespace blendmap::app {
 namespace {
 
 using namespace options;
+namespace lim = core::limits;
 
 const TextOption kPreset{"preset", "PATH",
                          "JSON file of option values (e.g. assets/presets/paper.json); options given here win"};
-constexpr RealOption kGlobalKt{
-    "global-kt", "L", 0.0, 0.0, 1e6, "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)"};
-constexpr IntOption kSetSize{"set-size", "K", 3, 2, 6, "sets: poses per pose set"};
-constexpr IntOption kSetCandidates{
-    "set-candidates", "C", 8, 2, 64, "sets: poses kept per feature by the ranking fit (candidates: their K-subsets)"};
+constexpr RealOption kGlobalKt{"global-kt",
+                               "L",
+                               0.0,
+                               lim::kGlobalKt.min,
+                               lim::kGlobalKt.max,
+                               "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)"};
+constexpr IntOption kSetSize{"set-size",
+                             "K",
+                             3,
+                             static_cast<long long>(lim::kSetSize.min),
+                             static_cast<long long>(lim::kSetSize.max),
+                             "sets: poses per pose set"};
+constexpr IntOption kSetCandidates{"set-candidates",
+                                   "C",
+                                   8,
+                                   static_cast<long long>(lim::kSetCandidates.min),
+                                   static_cast<long long>(lim::kSetCandidates.max),
+                                   "sets: poses kept per feature by the ranking fit (candidates: their K-subsets)"};
 constexpr FlagOption kRefit{"refit", "re-solve the chosen sets' weights jointly so the blended mesh fits the markers"};
-constexpr RealOption kRefitMu{"refit-mu", "M", 0.01,
-                              0.0,        1e6, "refit: pull towards the per-patch weights (normalised units)"};
-constexpr RealOption kRefitSmooth{
-    "refit-smooth", "S", 0.0, 0.0, 1e6, "refit: neighbours sharing a pose agree on its weight (normalised units)"};
-constexpr RealOption kRefitKt{
-    "refit-kt", "W", 0.0,
-    0.0,        1e6, "refit: pull towards the previous frame's weights of kept poses (normalised units)"};
-constexpr RealOption kTolerance{"tolerance", "T", 1e-4, 0.0, 1e6, "BP stops when no message changes by more than T"};
+constexpr RealOption kRefitMu{"refit-mu",
+                              "M",
+                              0.01,
+                              lim::kRefitWeight.min,
+                              lim::kRefitWeight.max,
+                              "refit: pull towards the per-patch weights (normalised units)"};
+constexpr RealOption kRefitSmooth{"refit-smooth",
+                                  "S",
+                                  0.0,
+                                  lim::kRefitWeight.min,
+                                  lim::kRefitWeight.max,
+                                  "refit: neighbours sharing a pose agree on its weight (normalised units)"};
+constexpr RealOption kRefitKt{"refit-kt",
+                              "W",
+                              0.0,
+                              lim::kRefitWeight.min,
+                              lim::kRefitWeight.max,
+                              "refit: pull towards the previous frame's weights of kept poses (normalised units)"};
+constexpr RealOption kTolerance{"tolerance",
+                                "T",
+                                1e-4,
+                                lim::kTolerance.min,
+                                lim::kTolerance.max,
+                                "BP stops when no message changes by more than T"};
 constexpr FlagOption kColdStart{"cold-start", "start every frame's BP from zero messages (default: warm start)"};
 const ChoiceOption kWeights{
     "weights", "simplex", {"simplex", "box"}, "pose weights: convex with the neutral (paper) or each in [0, 1]"};

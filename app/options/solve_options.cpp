@@ -6,17 +6,7 @@
 
 namespace blendmap::app::options {
 
-namespace {
-std::vector<std::string> solverNames() {
-  std::vector<std::string> names;
-  for (core::SolverKind k :
-       {core::SolverKind::Bp, core::SolverKind::Independent, core::SolverKind::Global, core::SolverKind::PoseSets})
-    names.push_back(core::solverName(k));
-  return names;
-}
-}  // namespace
-
-const ChoiceOption kSolver{"solver", "bp", solverNames(),
+const ChoiceOption kSolver{"solver", "bp", core::kSolverKindNames.names(),
                            "bp: the paper's BP; independent: Pighin & Lewis baseline; global: bounded least squares, "
                            "all poses; sets: BP over pruned lists of --set-size poses per feature (a variant)"};
 const ChoiceOption kDisplacement{"displacement",

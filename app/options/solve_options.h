@@ -8,18 +8,26 @@
 
 #include "app/options/option_spec.h"
 #include "core/retarget/retargeter.h"
+#include "core/retarget/solve_limits.h"
 
 namespace blendmap::app::options {
 
 // The solve parameters (core::SolveParams).
 extern const ChoiceOption kSolver;
-inline constexpr RealOption kKs{"ks", "X", 0.1, 0.0, 1e6, "spatial smoothness weight k_s (normalised cost units)"};
-inline constexpr RealOption kKt{"kt", "Y", 0.1, 0.0, 1e6, "temporal smoothness weight k_t (normalised cost units)"};
-inline constexpr IntOption kMaxSweeps{"max-sweeps", "N", 6, 1, 10000, "cap on BP forward+backward sweeps per frame"};
-/// BpOptions::damping needs [0, 1); 0.999 keeps one part in a thousand of each new message, beyond which BP no
-/// longer moves within any sweep cap.
-inline constexpr RealOption kDamping{"damping", "D",   0.0,
-                                     0.0,       0.999, "BP message damping: m = (1 - D) m_new + D m_old"};
+// Their ranges are core/retarget/solve_limits.h's, which sessions and the studio's sliders use too.
+namespace lim = core::limits;
+inline constexpr RealOption kKs{"ks",         "X",          0.1,
+                                lim::kKs.min, lim::kKs.max, "spatial smoothness weight k_s (normalised cost units)"};
+inline constexpr RealOption kKt{"kt",         "Y",          0.1,
+                                lim::kKt.min, lim::kKt.max, "temporal smoothness weight k_t (normalised cost units)"};
+inline constexpr IntOption kMaxSweeps{"max-sweeps",
+                                      "N",
+                                      6,
+                                      static_cast<long long>(lim::kMaxSweeps.min),
+                                      static_cast<long long>(lim::kMaxSweeps.max),
+                                      "cap on BP forward+backward sweeps per frame"};
+inline constexpr RealOption kDamping{
+    "damping", "D", 0.0, lim::kDamping.min, lim::kDamping.max, "BP message damping: m = (1 - D) m_new + D m_old"};
 
 // The take's alignment (core::AlignmentOptions) and frame rate.
 extern const ChoiceOption kDisplacement;
@@ -28,11 +36,12 @@ inline constexpr TextOption kStable{"stable", "M1,M2,...", "markers used to remo
 inline constexpr IntOption kNeutralFrame{"neutral-frame",
                                          "N",
                                          -1,
-                                         -1,
-                                         1000000000,
+                                         static_cast<long long>(lim::kFrameNumber.min),
+                                         static_cast<long long>(lim::kFrameNumber.max),
                                          "take frame number of the neutral frame used for alignment (-1: the first)",
                                          "first frame"};
-inline constexpr RealOption kFps{"fps", "F", 60.0, 1e-3, 1e5, "frame rate when the take does not say"};
+inline constexpr RealOption kFps{"fps",         "F",           60.0,
+                                 lim::kFps.min, lim::kFps.max, "frame rate when the take does not say"};
 
 /// --solver, --ks, --kt, --max-sweeps, --damping as parsed.
 struct SolveParamOptions {

@@ -6,25 +6,11 @@
 namespace blendmap::core {
 
 std::string solverName(SolverKind kind) {
-  switch (kind) {
-    case SolverKind::Independent:
-      return "independent";
-    case SolverKind::Bp:
-      return "bp";
-    case SolverKind::Global:
-      return "global";
-    case SolverKind::PoseSets:
-      return "sets";
-  }
-  return "?";
+  return kSolverKindNames.str(kind);
 }
 
 SolverKind parseSolverKind(const std::string& name) {
-  if (name == "bp") return SolverKind::Bp;
-  if (name == "independent") return SolverKind::Independent;
-  if (name == "global") return SolverKind::Global;
-  if (name == "sets") return SolverKind::PoseSets;
-  throw Error("unknown solver '" + name + "' (use bp, independent, global or sets)");
+  return kSolverKindNames.parse(name);
 }
 
 SolverKind FrameSolution::kind() const {

@@ -18,6 +18,7 @@
 #include "core/math/bounded_qp.h"
 #include "core/solve/bp_solver.h"
 #include "core/solve/energy.h"
+#include "core/util/enum_names.h"
 
 namespace blendmap::core {
 
@@ -27,7 +28,14 @@ enum class SolverKind {
   Global,       ///< global bounded least squares: one weight in [0, 1] per pose for the whole face (global_solver.h)
   PoseSets,     ///< variant: BP over pruned per-feature lists of 3- or 4-pose sets (pose_set_solver.h)
 };
+inline constexpr EnumNames<SolverKind, 4> kSolverKindNames{"solver",
+                                                           {{{SolverKind::Bp, "bp"},
+                                                             {SolverKind::Independent, "independent"},
+                                                             {SolverKind::Global, "global"},
+                                                             {SolverKind::PoseSets, "sets"}}}};
+/// kSolverKindNames.str(kind): "bp", "independent", "global", "sets".
 std::string solverName(SolverKind kind);
+/// kSolverKindNames.parse(name): throws Error "unknown solver 'x' (use bp, independent, global or sets)".
 SolverKind parseSolverKind(const std::string& name);
 
 /// A frame not solved (yet).

@@ -1,8 +1,8 @@
 #pragma once
-// The accepted range of every solve setting a user types, written once for all the places that read one. The values
-// are `blendmap`'s command line's (app/cli/solve_options.cpp); studio sessions and the studio's solve scheduler read
-// them from here, and both command lines are meant to (blendmap-studio's still allows damping up to 0.99 only).
-// A value outside its range is refused with the range in the message, never clamped.
+// The accepted range of every solve setting a user types, written once for all the places that read one: both
+// command lines (their shared option declarations in app/options/solve_options.h and `retarget`'s own in
+// app/cli/solve_options.cpp), studio sessions, the studio's solve scheduler and its parameter sliders. A value
+// outside its range is refused with the range in the message, never clamped.
 
 #include <charconv>
 #include <string>

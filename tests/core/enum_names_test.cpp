@@ -13,6 +13,7 @@
 #include "core/blend/pose_set_blender.h"
 #include "core/math/pose_pair_qp.h"
 #include "core/model/feature_graph.h"
+#include "core/retarget/frame_solution.h"
 #include "support/test_support.h"
 
 namespace blendmap::core {
@@ -43,6 +44,10 @@ TEST(EnumNames, CoreTablesRoundTrip) {
   expectRoundTrip(kSetBlendModeNames, {SetBlendMode::Partition, SetBlendMode::PerPose}, {"partition", "per-pose"});
   expectRoundTrip(kDisplacementReferenceNames, {DisplacementReference::RigNeutral, DisplacementReference::NeutralFrame},
                   {"rig", "take"});
+  expectRoundTrip(kSolverKindNames,
+                  {SolverKind::Bp, SolverKind::Independent, SolverKind::Global, SolverKind::PoseSets},
+                  {"bp", "independent", "global", "sets"});
+  EXPECT_EQ(test::errorOf([] { parseSolverKind("BP"); }), "unknown solver 'BP' (use bp, independent, global or sets)");
 }
 
 TEST(EnumNames, AliasesParseButAreNotWrittenOrListed) {
