@@ -13,12 +13,6 @@ ImVec4 rgbVec(const Rgb& c) {
   return ImVec4(c[0], c[1], c[2], 1.0f);
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 std::string duration(double s) {
   if (s < 0) return "?";
   if (s < 1.0) return fmt("%.0f ms", s * 1000.0);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/util/format.h"
+
 #include "ui/studio_model.h"
 
 namespace blendmap::ui {
@@ -15,8 +17,7 @@ namespace blendmap::ui {
 ImU32 rgbU32(const Rgb& c, float alpha = 1.0f);
 ImVec4 rgbVec(const Rgb& c);
 
-/// One number through a printf format, e.g. fmt("%.3g", x).
-std::string fmt(const char* f, double v);
+using core::fmt;  ///< one number through a printf format (core/util/format.h)
 /// A duration for people: "850 ms", "12.5 s", "3 min"; "?" when negative (unknown).
 std::string duration(double seconds);
 

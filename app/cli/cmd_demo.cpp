@@ -15,14 +15,13 @@
 #include "core/pipeline/retarget_outputs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/format.h"
 
 namespace blendmap::app {
 
 namespace {
 std::string cell(double v, const char* f = "%.4f") {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
+  return core::fmt(f, v);
 }
 }  // namespace
 

@@ -3,14 +3,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/util/format.h"
+
 namespace blendmap::app {
 
 namespace {
 std::string f(const char* fmt, double v) {
-  if (!std::isfinite(v)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
+  return std::isfinite(v) ? core::fmt(fmt, v) : "—";
 }
 }  // namespace
 

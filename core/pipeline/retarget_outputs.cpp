@@ -3,14 +3,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/util/format.h"
+
 namespace blendmap::core {
 
 namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 Json num(double v) {
   return std::isfinite(v) ? Json(v) : Json();
 }

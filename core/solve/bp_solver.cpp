@@ -10,6 +10,7 @@
 
 #include "core/math/kernels.h"
 #include "core/solve/bp_message.h"
+#include "core/solve/bp_sweeps.h"
 #include "core/util/error.h"
 #include "core/util/parallel_for.h"
 
@@ -326,17 +327,8 @@ BpFrameStats BpSolver::solveFrame(const float* unary, const std::vector<int>& pr
   BpFrameStats stats;
   const float fks = static_cast<float>(ks);
   if (ks != 0.0 && !graph_.edges.empty()) {
-    for (int s = 0; s < options_.maxSweeps; ++s) {
-      double change = halfSweep(true, fks, threads, stats.sweepThreads);
-      change = std::max(change, halfSweep(false, fks, threads, stats.sweepThreads));
-      stats.sweeps = s + 1;
-      stats.change = change;
-      if (visitor && !visitor->sweep(frameIndex, s, change)) throw Cancelled();
-      if (change < options_.tolerance) {
-        stats.converged = true;
-        break;
-      }
-    }
+    runBpSweeps(options_, frameIndex, visitor, stats,
+                [&](bool forward) { return halfSweep(forward, fks, threads, stats.sweepThreads); });
   } else {
     // Without spatial coupling the beliefs are the unaries; stale messages from another k_s must not leak in.
     resetMessages();

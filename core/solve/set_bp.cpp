@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "core/solve/bp_sweeps.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {
@@ -146,18 +147,11 @@ BpFrameStats SetBpSolver::solveFrame(const SetLabelSpace& space, const float* un
   BpFrameStats stats;
   if (ks != 0.0 && !graph_.edges.empty()) {
     const float fks = static_cast<float>(ks);
-    for (int s = 0; s < options_.maxSweeps; ++s) {
+    runBpSweeps(options_, frameIndex, visitor, stats, [&](bool forward) {
       double change = 0.0;
-      for (int i = 0; i < nf; ++i) sendMessages(i, fks, change);
-      for (int i = nf - 1; i >= 0; --i) sendMessages(i, fks, change);
-      stats.sweeps = s + 1;
-      stats.change = change;
-      if (visitor && !visitor->sweep(frameIndex, s, change)) throw Cancelled();
-      if (change < options_.tolerance) {
-        stats.converged = true;
-        break;
-      }
-    }
+      for (int k = 0; k < nf; ++k) sendMessages(forward ? k : nf - 1 - k, fks, change);
+      return change;
+    });
   } else {
     stats.converged = true;
   }

@@ -3,15 +3,11 @@
 #include <cstdio>
 
 #include "core/util/error.h"
+#include "core/util/format.h"
 
 namespace blendmap::core {
 
 namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 std::string gigabytes(double bytes) {
   return fmt(bytes >= 1e8 ? "%.1f GB" : "%.3g GB", bytes / 1e9);
 }
