@@ -27,6 +27,7 @@
 #include "core/util/error.h"
 #include "fuzz/fuzz_checks.h"
 #include "support/c3d_writer.h"
+#include "support/maya_scenes.h"
 #ifdef BLENDMAP_FUZZ_HAS_STUDIO
 #include "app/studio/session.h"
 #endif
@@ -159,52 +160,6 @@ std::string takeMaya(const core::Take& t, bool connect = true, const char* unit 
   return o.str();
 }
 
-// The take tests' two-marker scene (tests/core/take_maya_test.cpp): a camera with an animated translate, a script
-// string full of semicolons and quotes, wrapped and split key lists.
-std::string twoMarkerScene() {
-  return "//Maya ASCII 2017 scene\n"
-         "//Name: hand.ma\n"
-         "requires maya \"2017\";\n"
-         "currentUnit -l centimeter -a degree -t film;\n"
-         "fileInfo \"application\" \"maya\";\n"
-         "createNode transform -s -n \"persp\";\n"
-         "\tsetAttr \".t\" -type \"double3\" 9 76 40 ;\n"
-         "createNode camera -s -n \"perspShape\" -p \"persp\";\n"
-         "createNode transform -n \"MoCap\";\n"
-         "createNode transform -n \"Nose\" -p \"MoCap\";\n"
-         "createNode mesh -n \"NoseShape\" -p \"Nose\";\n"
-         "createNode transform -n \"Chin\" -p \"MoCap\";\n"
-         "createNode script -n \"uiConfigurationScriptNode\";\n"
-         "\tsetAttr \".b\" -type \"string\" (\n"
-         "\t\t\"// a; script; \\\"with; quotes\\\" ;\\n\"\n"
-         "\t\t+ \"more; text\");\n"
-         "createNode animCurveTL -n \"Nose_translateX\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 1.5 0.4 1.25\n\t\t 0.8 1 1.2\n\t\t 0.75;\n"
-         "createNode animCurveTL -n \"Nose_translateY\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:1]\"  0 10 0.4 11;\n"
-         "\tsetAttr \".ktv[2:3]\" 0.8 12\n\t\t 1.2 13;\n"
-         "createNode animCurveTL -n \"Nose_translateZ\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 -2 0.4 -2 0.8 -2 1.2 -2.5e-1;\n"
-         "createNode animCurveTL -n \"Chin_translateX\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 0 0.4 0.1 0.8 0.2 1.2 0.3;\n"
-         "createNode animCurveTL -n \"Chin_translateY\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 5 0.4 5 0.8 5 1.2 5;\n"
-         "createNode animCurveTL -n \"Chin_translateZ\";\n"
-         "\tsetAttr \".ktv[0:2]\"  0 7 0.4 6 1.2 4;\n"
-         "createNode animCurveTL -n \"persp_translateX\";\n"
-         "\tsetAttr \".ktv[0:1]\"  0 0 1.2 10;\n"
-         "connectAttr \"Nose_translateX.o\" \"Nose.tx\";\n"
-         "connectAttr \"Nose_translateY.o\" \"Nose.ty\";\n"
-         "connectAttr \"Nose_translateZ.o\" \"Nose.tz\";\n"
-         "connectAttr \"Chin_translateX.o\" \"Chin.tx\";\n"
-         "connectAttr \"Chin_translateY.o\" \"Chin.ty\";\n"
-         "connectAttr \"Chin_translateZ.o\" \"Chin.tz\";\n"
-         "connectAttr \"persp_translateX.o\" \"persp.tx\";\n"
-         "// End of hand.ma\n";
-}
-
 // An n x n grid OBJ; `pose` bumps the middle vertices.
 std::string gridObj(int n, double pose, bool triangles = false) {
   std::ostringstream o;
@@ -330,7 +285,7 @@ void seeds() {
   seed("take_trc", "small.trc", takeTrc(makeTake(4, 3)));
   seed("take_maya", "lattice.ma", takeMaya(makeTake(8, 4)));
   seed("take_maya", "names_mm_ntsc.ma", takeMaya(makeTake(3, 3), false, "millimeter", "ntsc"));
-  seed("take_maya", "two_markers.ma", twoMarkerScene());
+  seed("take_maya", "two_markers.ma", test::twoMarkerMayaScene());
   {
     test::C3dWriteOptions o;
     seed("take_c3d", "intel_float.c3d", takeC3d(take, o));

@@ -14,6 +14,7 @@
 #include "core/formats/take_io.h"
 #include "core/formats/take_maya.h"
 #include "core/util/error.h"
+#include "support/maya_scenes.h"
 #include "support/test_support.h"
 
 namespace blendmap::core {
@@ -23,73 +24,11 @@ using test::TempDir;
 
 using test::errorOf;
 
-const char* kHeader =
-    "//Maya ASCII 2017 scene\n"
-    "//Name: hand.ma\n"
-    "requires maya \"2017\";\n"
-    "currentUnit -l centimeter -a degree -t film;\n"
-    "fileInfo \"application\" \"maya\";\n";
-
-// Two markers under a group, keys every 0.4 film frames (60 Hz), the key lists wrapped over several lines, curves
-// connected to the transforms. A camera with its own animated translate must not become a marker, and a script
-// string full of semicolons and quotes must not confuse the statement splitter.
-std::string twoMarkerScene() {
-  return std::string(kHeader) +
-         "createNode transform -s -n \"persp\";\n"
-         "\tsetAttr \".t\" -type \"double3\" 9 76 40 ;\n"
-         "createNode camera -s -n \"perspShape\" -p \"persp\";\n"
-         "\tsetAttr \".fl\" 35;\n"
-         "createNode transform -n \"MoCap\";\n"
-         "createNode transform -n \"Nose\" -p \"MoCap\";\n"
-         "createNode mesh -n \"NoseShape\" -p \"Nose\";\n"
-         "\tsetAttr \".vir\" yes;\n"
-         "createNode transform -n \"Chin\" -p \"MoCap\";\n"
-         "createNode script -n \"uiConfigurationScriptNode\";\n"
-         "\tsetAttr \".b\" -type \"string\" (\n"
-         "\t\t\"// a; script; \\\"with; quotes\\\" ;\\n\"\n"
-         "\t\t+ \"more; text\");\n"
-         "createNode animCurveTL -n \"Nose_translateX\";\n"
-         "\tsetAttr \".tan\" 18;\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 1.5 0.4 1.25\n"
-         "\t\t 0.8 1 1.2\n"
-         "\t\t 0.75;\n"
-         "createNode animCurveTL -n \"Nose_translateY\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:1]\"  0 10 0.4 11;\n"
-         "\tsetAttr \".ktv[2:3]\" 0.8 12\n"
-         "\t\t 1.2 13;\n"
-         "createNode animCurveTL -n \"Nose_translateZ\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 -2 0.4 -2 0.8 -2 1.2 -2.5e-1;\n"
-         "createNode animCurveTL -n \"Chin_translateX\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 0 0.4 0.1 0.8 0.2 1.2 0.3;\n"
-         "createNode animCurveTL -n \"Chin_translateY\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 5 0.4 5 0.8 5 1.2 5;\n"
-         "createNode animCurveTL -n \"Chin_translateZ\";\n"
-         "\tsetAttr -s 4 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:3]\"  0 7 0.4 6 0.8 5 1.2 4;\n"
-         "createNode animCurveTL -n \"persp_translateX\";\n"
-         "\tsetAttr -s 2 \".ktv\";\n"
-         "\tsetAttr \".ktv[0:1]\"  0 0 1.2 10;\n"
-         "select -ne :time1;\n"
-         "\tsetAttr \".o\" 0;\n"
-         "connectAttr \"Nose_translateX.o\" \"Nose.tx\";\n"
-         "connectAttr \"Nose_translateY.o\" \"Nose.ty\";\n"
-         "connectAttr \"Nose_translateZ.o\" \"Nose.tz\";\n"
-         "connectAttr \"Chin_translateX.o\" \"Chin.tx\";\n"
-         "connectAttr \"Chin_translateY.o\" \"Chin.ty\";\n"
-         "connectAttr \"Chin_translateZ.o\" \"Chin.tz\";\n"
-         "connectAttr \"persp_translateX.o\" \"persp.tx\";\n"
-         "connectAttr \"NoseShape.iog\" \":initialShadingGroup.dsm\" -na;\n"
-         "// End of hand.ma\n";
-}
+const std::string kHeader = test::kMayaSceneHeader;
 
 TEST(TakeMaya, TwoMarkersWrappedKeyLists) {
   TempDir dir("maya-test");
-  const std::string path = dir.write("hand.ma", twoMarkerScene());
+  const std::string path = dir.write("hand.ma", test::twoMarkerMayaScene());
   MayaTakeInfo info;
   Take t = readTakeMaya(path, {}, info);
   ASSERT_EQ(t.numMarkers(), 2);
@@ -115,8 +54,8 @@ TEST(TakeMaya, TwoMarkersWrappedKeyLists) {
 
 TEST(TakeMaya, LoadTakePicksTheReaderByExtensionOrHeader) {
   TempDir dir("maya-test");
-  const std::string ma = dir.write("hand.ma", twoMarkerScene());
-  const std::string other = dir.write("hand.scene", twoMarkerScene());
+  const std::string ma = dir.write("hand.ma", test::twoMarkerMayaScene());
+  const std::string other = dir.write("hand.scene", test::twoMarkerMayaScene());
   EXPECT_EQ(loadTake(ma).numMarkers(), 2);
   EXPECT_EQ(loadTake(other).numMarkers(), 2);
   const TakeReader* r = findTakeReader(other);
@@ -243,7 +182,7 @@ std::string cutAfter(const std::string& text, const std::string& needle) {
 TEST(TakeMaya, TruncatedInsideAKeyListNamesTheLine) {
   TempDir dir("maya-test");
   // Cut in the middle of Nose_translateY's second .ktv statement (which starts on line 27 of the scene).
-  const std::string text = cutAfter(twoMarkerScene(), ".ktv[2:3]\" 0.8 12\n");
+  const std::string text = cutAfter(test::twoMarkerMayaScene(), ".ktv[2:3]\" 0.8 12\n");
   const std::string path = dir.write("cut.ma", text);
   int line = 1;
   for (char c : text.substr(0, text.find("setAttr \".ktv[2:3]\""))) line += c == '\n';
@@ -255,7 +194,7 @@ TEST(TakeMaya, TruncatedInsideAKeyListNamesTheLine) {
 TEST(TakeMaya, TruncatedBetweenStatementsIsCaughtByTheKeyCount) {
   TempDir dir("maya-test");
   // The file ends right after Nose_translateY's first half of keys: 2 of the 4 declared keys.
-  const std::string text = cutAfter(twoMarkerScene(), "0 10 0.4 11;\n");
+  const std::string text = cutAfter(test::twoMarkerMayaScene(), "0 10 0.4 11;\n");
   const std::string path = dir.write("cut.ma", text);
   int line = 1;
   const size_t decl = text.find("setAttr -s 4", text.find("Nose_translateY"));
@@ -267,7 +206,7 @@ TEST(TakeMaya, TruncatedBetweenStatementsIsCaughtByTheKeyCount) {
 
 TEST(TakeMaya, TruncatedInsideAStringNamesTheLine) {
   TempDir dir("maya-test");
-  const std::string text = cutAfter(twoMarkerScene(), "\"// a; script;");
+  const std::string text = cutAfter(test::twoMarkerMayaScene(), "\"// a; script;");
   const std::string path = dir.write("cut.ma", text);
   int line = 1;
   for (char c : text.substr(0, text.rfind('"'))) line += c == '\n';

@@ -1,0 +1,66 @@
+#include "support/maya_scenes.h"
+
+namespace blendmap::test {
+
+const char* const kMayaSceneHeader =
+    "//Maya ASCII 2017 scene\n"
+    "//Name: hand.ma\n"
+    "requires maya \"2017\";\n"
+    "currentUnit -l centimeter -a degree -t film;\n"
+    "fileInfo \"application\" \"maya\";\n";
+
+std::string twoMarkerMayaScene() {
+  return std::string(kMayaSceneHeader) +
+         "createNode transform -s -n \"persp\";\n"
+         "\tsetAttr \".t\" -type \"double3\" 9 76 40 ;\n"
+         "createNode camera -s -n \"perspShape\" -p \"persp\";\n"
+         "\tsetAttr \".fl\" 35;\n"
+         "createNode transform -n \"MoCap\";\n"
+         "createNode transform -n \"Nose\" -p \"MoCap\";\n"
+         "createNode mesh -n \"NoseShape\" -p \"Nose\";\n"
+         "\tsetAttr \".vir\" yes;\n"
+         "createNode transform -n \"Chin\" -p \"MoCap\";\n"
+         "createNode script -n \"uiConfigurationScriptNode\";\n"
+         "\tsetAttr \".b\" -type \"string\" (\n"
+         "\t\t\"// a; script; \\\"with; quotes\\\" ;\\n\"\n"
+         "\t\t+ \"more; text\");\n"
+         "createNode animCurveTL -n \"Nose_translateX\";\n"
+         "\tsetAttr \".tan\" 18;\n"
+         "\tsetAttr -s 4 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:3]\"  0 1.5 0.4 1.25\n"
+         "\t\t 0.8 1 1.2\n"
+         "\t\t 0.75;\n"
+         "createNode animCurveTL -n \"Nose_translateY\";\n"
+         "\tsetAttr -s 4 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:1]\"  0 10 0.4 11;\n"
+         "\tsetAttr \".ktv[2:3]\" 0.8 12\n"
+         "\t\t 1.2 13;\n"
+         "createNode animCurveTL -n \"Nose_translateZ\";\n"
+         "\tsetAttr -s 4 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:3]\"  0 -2 0.4 -2 0.8 -2 1.2 -2.5e-1;\n"
+         "createNode animCurveTL -n \"Chin_translateX\";\n"
+         "\tsetAttr -s 4 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:3]\"  0 0 0.4 0.1 0.8 0.2 1.2 0.3;\n"
+         "createNode animCurveTL -n \"Chin_translateY\";\n"
+         "\tsetAttr -s 4 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:3]\"  0 5 0.4 5 0.8 5 1.2 5;\n"
+         "createNode animCurveTL -n \"Chin_translateZ\";\n"
+         "\tsetAttr -s 4 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:3]\"  0 7 0.4 6 0.8 5 1.2 4;\n"
+         "createNode animCurveTL -n \"persp_translateX\";\n"
+         "\tsetAttr -s 2 \".ktv\";\n"
+         "\tsetAttr \".ktv[0:1]\"  0 0 1.2 10;\n"
+         "select -ne :time1;\n"
+         "\tsetAttr \".o\" 0;\n"
+         "connectAttr \"Nose_translateX.o\" \"Nose.tx\";\n"
+         "connectAttr \"Nose_translateY.o\" \"Nose.ty\";\n"
+         "connectAttr \"Nose_translateZ.o\" \"Nose.tz\";\n"
+         "connectAttr \"Chin_translateX.o\" \"Chin.tx\";\n"
+         "connectAttr \"Chin_translateY.o\" \"Chin.ty\";\n"
+         "connectAttr \"Chin_translateZ.o\" \"Chin.tz\";\n"
+         "connectAttr \"persp_translateX.o\" \"persp.tx\";\n"
+         "connectAttr \"NoseShape.iog\" \":initialShadingGroup.dsm\" -na;\n"
+         "// End of hand.ma\n";
+}
+
+}  // namespace blendmap::test
