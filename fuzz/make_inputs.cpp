@@ -28,6 +28,7 @@
 #include "fuzz/fuzz_checks.h"
 #include "support/c3d_writer.h"
 #include "support/maya_scenes.h"
+#include "support/test_support.h"
 #ifdef BLENDMAP_FUZZ_HAS_STUDIO
 #include "app/studio/session.h"
 #endif
@@ -36,6 +37,7 @@ namespace fs = std::filesystem;
 using namespace blendmap;
 
 namespace {
+using blendmap::test::slurp;
 
 fs::path gRoot;
 fs::path gWork;  // where the library's writers write (they name the file inside it, so paths stay relative)
@@ -50,13 +52,6 @@ void seed(const std::string& target, const std::string& name, const std::string&
 }
 void regression(const std::string& target, const std::string& name, const std::string& bytes) {
   put("regressions", target, name, bytes);
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A take of `markers` markers v<index> on the fuzz rig's lattice (rows, columns 1, 3, 5, 7 of an 8 x 8 grid) over

@@ -15,19 +15,10 @@
 
 namespace blendmap::core {
 namespace {
+using blendmap::test::slurp;
+using blendmap::test::spit;
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void spit(const fs::path& p, const std::string& s) {
-  std::ofstream(p, std::ios::binary) << s;
-}
 
 // Everything in the folder, hidden entries included, recursively.
 std::vector<std::string> everything(const fs::path& dir) {

@@ -17,13 +17,7 @@ using blendmap::test::runCli;
 using blendmap::test::TempDir;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using blendmap::test::slurp;
 
 std::string firstLine(const std::string& path) {
   std::ifstream in(path);

@@ -13,13 +13,7 @@
 using blendmap::test::runCli;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using blendmap::test::slurp;
 
 TEST(EvalCli, RunsEveryFamilyAndWritesTablesAndFigures) {
   blendmap::test::TempDir dir("blendmap-eval");

@@ -29,20 +29,11 @@
 
 namespace blendmap::core {
 namespace {
+using blendmap::test::slurp;
+using blendmap::test::spit;
 
 namespace fs = std::filesystem;
 using test::TempDir;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void spit(const fs::path& p, const std::string& s) {
-  std::ofstream(p, std::ios::binary) << s;
-}
 
 void commitSet(const fs::path& out, const std::string& version, const std::vector<std::string>& names) {
   OutputStaging s(out.string());

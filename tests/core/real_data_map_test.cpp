@@ -15,13 +15,7 @@ using blendmap::core::Json;
 using blendmap::test::runCli;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using blendmap::test::slurp;
 
 class RealDataMap : public ::testing::Test {
  protected:

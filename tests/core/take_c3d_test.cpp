@@ -24,6 +24,7 @@
 
 namespace blendmap::core {
 namespace {
+using blendmap::test::slurp;
 
 using test::C3dWriteOptions;
 using test::TempDir;
@@ -58,13 +59,6 @@ std::string writeFile(const TempDir& dir, const std::string& name, const std::st
   const std::string path = dir.str(name);
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 using test::errorOf;

@@ -11,6 +11,17 @@
 
 namespace blendmap::test {
 
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
 TempDir::TempDir(const std::string& tag) {
   std::random_device rd;
   path_ =

@@ -32,6 +32,11 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+/// The bytes of a file ("" when it cannot be read: the caller's EXPECT says what was wanted).
+std::string slurp(const std::filesystem::path& path);
+/// Writes `bytes` to a file as they are (not atomically: for fixtures).
+void spit(const std::filesystem::path& path, const std::string& bytes);
+
 struct CommandResult {
   int exitCode = -1;
   std::string output;  ///< stdout and stderr together
