@@ -65,12 +65,19 @@ MapFitResult fitMarkerMap(const Take& take, const Rig& rig, const MapFitOptions&
     src.row(k) = take.positions[f].row(m);
     dst.row(k) = rig.neutral.row(v);
   }
-  {
-    Eigen::MatrixXd c = src.rowwise() - src.colwise().mean();
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(c);
-    if (svd.singularValues()[1] < 1e-9 * std::max(1.0, svd.singularValues()[0]))
-      throw Error(inSource + "the landmark markers are (nearly) collinear; choose landmarks spread over the face");
-  }
+  // A similarity needs three points off a line on both sides: markers at one spot, or landmark rows naming the same
+  // few vertices, would leave the rotation undetermined (and NaN positions to snap).
+  auto collinear = [](const Eigen::MatrixXd& points) {
+    const Eigen::MatrixXd c = points.rowwise() - points.colwise().mean();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(c);
+    return !(svd.singularValues()[1] >= 1e-9 * std::max(1.0, svd.singularValues()[0]));
+  };
+  if (collinear(src))
+    throw Error(inSource + "the landmark markers are (nearly) collinear; choose landmarks spread over the face");
+  if (collinear(dst))
+    throw Error(inSource +
+                "the landmark vertices coincide or are (nearly) collinear on the rig; give each landmark "
+                "its own vertex, spread over the face");
   MapFitResult r;
   fitSimilarity(src, dst, r.rotation, r.translation, r.scale);
   auto toRig = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d { return r.scale * r.rotation * x + r.translation; };

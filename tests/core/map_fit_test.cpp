@@ -69,6 +69,12 @@ TEST(MapFit, RecoversVerticesAndTransformOfAKnownSimilarity) {
   EXPECT_THROW(fitMarkerMap(take, rig, bad), Error);
   bad.landmarks = {{"m0", 1}, {"m1", 2}, {"nope", 3}};
   EXPECT_THROW(fitMarkerMap(take, rig, bad), Error);
+  // Three markers spread over the face but all given the same vertex (found by fuzz_landmarks: the similarity was
+  // undetermined, the aligned markers NaN, and the snap indexed vertex -1).
+  bad.landmarks = {{"m0", truth[0]}, {"m3", truth[0]}, {"m5", truth[0]}};
+  EXPECT_EQ(blendmap::test::errorOf([&] { fitMarkerMap(take, rig, bad); }),
+            "the landmark vertices coincide or are (nearly) collinear on the rig; give each landmark its own vertex, "
+            "spread over the face");
 }
 
 TEST(MapFit, LandmarkListsByVertexOrByLandmarkNumber) {
