@@ -1,8 +1,10 @@
 #include "core/pipeline/evaluation.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "core/metrics/pose_set_metrics.h"
+#include "core/pipeline/rig_curve_fit.h"
 #include "core/util/error.h"
 
 namespace blendmap::core {
@@ -26,7 +28,12 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
   std::vector<bool> heldOut(r.take().numMarkers(), true);
   for (int m : r.featureMarkers()) heldOut[m] = false;
   MetricsAccumulator acc(rig.neutral, rig.movingVertices());
+  const std::vector<int> moving = rig.movingVertices();
+  const RigCurveFit curveFit(rig, moving);
   ev.curves.setZero(nf, rig.numPoses());
+  ev.meanWeights.setZero(nf, rig.numPoses());
+  Eigen::VectorXd curve;  // warm start: the previous frame's rig curves
+  double curveSumSquares = 0.0;
   std::vector<std::vector<int>> labels;
   std::vector<std::vector<uint64_t>> masks;  // pose-set solvers
   labels.reserve(nf);
@@ -44,7 +51,14 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
     r.blendFrame(fs, mesh);
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     acc.addFrame(mesh, r.targetPositions(f), r.markerVertices(), heldOut, truth ? &(*truth)[f] : nullptr);
-    ev.curves.row(f) = r.poseCurves(fs).transpose();
+    ev.meanWeights.row(f) = r.poseCurves(fs).transpose();
+    if (const GlobalFrame* g = std::get_if<GlobalFrame>(&fs)) {
+      curve = g->weights;  // the solved weights are a plain blendshape sum already
+      curveSumSquares += curveFit.residual(mesh, curve).sumSquares;
+    } else {
+      curveSumSquares += curveFit.fit(mesh, curve).sumSquares;
+    }
+    ev.curves.row(f) = curve.transpose();
     std::fill(active.begin(), active.end(), 0);
     if (const GlobalFrame* g = std::get_if<GlobalFrame>(&fs)) {
       for (int p = 0; p < np; ++p) active[p] = g->weights[p] > kActivePoseWeight;
@@ -71,6 +85,8 @@ Evaluation evaluate(const Retargeter& r, const TakeSolution& solution, const std
     if (onMesh) onMesh(f, mesh);
   }
   acc.finish(ev.metrics);
+  const double curveSamples = static_cast<double>(nf) * static_cast<double>(moving.size());
+  ev.curveFitRms = curveSamples > 0 ? std::sqrt(curveSumSquares / curveSamples) : 0.0;
   // Labels, flips and pose sets do not apply to the global solve: those metrics stay kNone.
   if (!masks.empty() && static_cast<int>(masks.size()) == nf)
     poseSetMetrics(masks, r.graph(), ev.metrics);

@@ -12,8 +12,17 @@ namespace blendmap::core {
 
 struct Evaluation {
   TakeMetrics metrics;
-  Eigen::MatrixXd curves;  ///< frames by P: each pose's weight averaged over the moving vertices
-  double blendMs = 0.0;    ///< time spent blending meshes, milliseconds
+  /// Frames by P: the rig curves, what curves.csv holds. Per frame the weights in [0, 1] whose plain blendshape sum
+  /// comes closest (least squares over the moving vertices) to the blended mesh (pipeline/rig_curve_fit.h); for the
+  /// global solve the solved weights themselves.
+  Eigen::MatrixXd curves;
+  /// RMS over frames and moving vertices of |rig curves' blendshape sum - blended mesh|, rig units
+  /// (report.json's metrics.curve_fit_rms; 0 to rounding for the global solve).
+  double curveFitRms = 0.0;
+  /// Frames by P: each pose's weight averaged over the moving vertices (Retargeter::poseCurves; the studio's
+  /// per-frame statistics).
+  Eigen::MatrixXd meanWeights;
+  double blendMs = 0.0;  ///< time spent blending meshes, milliseconds
 };
 
 /// Blends every solved frame, accumulates the metrics and curves, and hands each blended mesh to `onMesh` (may be

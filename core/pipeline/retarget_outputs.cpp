@@ -121,6 +121,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   metrics.set("poses_per_frame", num(m.posesPerFrame));
   metrics.set("active_poses_per_frame", num(m.activePosesPerFrame));
   metrics.set("active_pose_weight", kActivePoseWeight);
+  metrics.set("curve_fit_rms", num(ev.curveFitRms));
   if (std::isfinite(m.heldoutMarkerRms)) metrics.set("heldout_marker_rms", m.heldoutMarkerRms);
   if (m.hasTruth()) {
     metrics.set("dense_rms", num(m.denseRms));
@@ -230,6 +231,8 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
   }
   out += "  active poses        " + fmt("%.2f", m.activePosesPerFrame) + " per frame (weight > " +
          fmt("%g", kActivePoseWeight) + ")\n";
+  out += "  curve fit RMS       " + fmt("%.5g", ev.curveFitRms) +
+         " rig units (curves.csv as a plain blendshape sum vs mesh.pc2)\n";
   out += "  time per frame      unary " + fmt("%.2f", nf ? t.unaryMs / nf : 0.0) + " ms, solve " +
          fmt("%.2f", nf ? t.solveMs / nf : 0.0) + " ms, blend " + fmt("%.2f", nf ? t.blendMs / nf : 0.0) +
          " ms (load " + fmt("%.0f", t.loadMs) + " ms, setup " + fmt("%.0f", t.setupMs) + " ms)\n";

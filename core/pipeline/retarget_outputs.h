@@ -2,7 +2,8 @@
 // The files `blendmap retarget` writes (and the studio exports), each as text built in memory so they can be staged
 // and moved into place together:
 //   labels.csv   frame,marker,vertex,pose_a,pose_b,w0,wa,wb   (pose names; one row per feature per frame)
-//   curves.csv   frame,<pose name>,...                        (weights averaged over the moving vertices)
+//   curves.csv   frame,<pose name>,...                        (rig curves: the weights in [0, 1] whose plain
+//                                                             blendshape sum best fits mesh.pc2; Evaluation::curves)
 //   report.json  parameters, metrics, timings, graph, per-frame energies
 //   mesh.pc2     the blended mesh of every frame (written by the pipeline, streamed)
 

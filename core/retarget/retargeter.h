@@ -138,7 +138,8 @@ class Retargeter {
   Eigen::MatrixXd blendFrame(const FrameSolution& frame) const;
   void blendFrame(const FrameSolution& frame, Eigen::MatrixXd& out) const;
   /// Each pose's weight for one solved frame (P): the global weights, or the blended W_p averaged over the moving
-  /// vertices (Blender::meanPoseWeights) for local solvers. What curves.csv holds.
+  /// vertices (Blender::meanPoseWeights) for local solvers: the studio's per-frame statistics. curves.csv holds the
+  /// rig curves instead (pipeline/evaluation.h, pipeline/rig_curve_fit.h).
   Eigen::VectorXd poseCurves(const FrameSolution& frame) const;
   /// The per-kind state, each built on first use (thread-safe): the global solver over this Retargeter's features,
   /// the pose-set solver, the pose-set blender (pose sets, and pairs under a non-default RetargetSetup::poseBlend),

@@ -102,7 +102,8 @@ TEST_F(DemoDocument, FrameStatsAreTheReportsPerFrameMetrics) {
       ASSERT_EQ(stats[f].denseRms(), m.frameDenseRms[f]) << what;
       ASSERT_EQ(stats[f].flips, m.frameFlips[f]) << what;
       ASSERT_EQ(stats[f].poses, m.framePoses[f]) << what;
-      ASSERT_EQ(stats[f].meanWeights, ev.curves.row(static_cast<Eigen::Index>(f)).transpose().cast<float>()) << what;
+      ASSERT_EQ(stats[f].meanWeights, ev.meanWeights.row(static_cast<Eigen::Index>(f)).transpose().cast<float>())
+          << what;
     }
   }
 }
