@@ -1,10 +1,11 @@
 # blendmap::core — the library, one target per folder, each linking only downwards (cmake/blendmap_layers.cmake makes
-# a header of a higher layer invisible to a lower one). Eigen, tinyobjloader and the standard library only: no GL,
-# no GLFW, no ImGui.
+# a header of a higher layer invisible to a lower one). Eigen, tinyobjloader, tinygltf and the standard library only:
+# no GL, no GLFW, no ImGui.
 #
 #   util -> math -> mesh -> formats -> align -> model -> solve, blend, metrics -> retarget -> pipeline
 #                           formats, mesh -> synth -> demo
-foreach(layer util math mesh formats align model solve blend metrics retarget pipeline synth demo)
+#                           formats -> export (glTF, MDD: libtinygltf)
+foreach(layer util math mesh formats align model solve blend metrics retarget pipeline synth demo export)
   add_subdirectory(${layer})
 endforeach()
 
@@ -12,4 +13,4 @@ endforeach()
 add_library(blendmap_core INTERFACE)
 add_library(blendmap::core ALIAS blendmap_core)
 target_include_directories(blendmap_core INTERFACE ${BLENDMAP_ROOT})
-target_link_libraries(blendmap_core INTERFACE blendmap::pipeline blendmap::demo)
+target_link_libraries(blendmap_core INTERFACE blendmap::pipeline blendmap::demo blendmap::export)

@@ -6,6 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libopenmesh-dev libcli11-dev
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0 libepoxy-dev
+  libtinygltf-dev  # glTF export (issue 12): Debian ships it as a shared library (TinyGLTF::TinyGLTF)
   libgtest-dev libbenchmark-dev
   xvfb xauth ccache
   clang libclang-rt-dev  # the sanitizer build and the fuzzers (issue 10): clang, ASan/UBSan/libFuzzer runtimes

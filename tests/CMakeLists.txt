@@ -23,7 +23,9 @@ endif()
 # One binary for the library's suites: every tests/core/*_test.cpp.
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
 add_executable(blendmap_core_tests ${CORE_TESTS})
-target_link_libraries(blendmap_core_tests PRIVATE blendmap_test_support GTest::gtest GTest::gtest_main)
+# The glTF export tests parse the .glb back with tinygltf (the library the writer uses only to serialise).
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(blendmap_core_tests PRIVATE blendmap_test_support GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF)
 add_dependencies(blendmap_core_tests blendmap)
 if(TARGET blendmap-studio)
   add_dependencies(blendmap_core_tests blendmap-studio)

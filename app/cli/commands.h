@@ -13,5 +13,6 @@ int runSynth(const std::vector<std::string>& args);
 int runDemo(const std::vector<std::string>& args);
 int runEval(const std::vector<std::string>& args);
 int runFitMap(const std::vector<std::string>& args);
+int runExport(const std::vector<std::string>& args);
 
 }  // namespace blendmap::app

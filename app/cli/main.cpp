@@ -25,6 +25,8 @@ const Command kCommands[] = {
     {"eval", "run takes x solvers x parameter sweeps and write result tables and plots", blendmap::app::runEval},
     {"fit-map", "make a marker map: align a take to the rig from a few landmarks and snap every marker",
      blendmap::app::runFitMap},
+    {"export", "write a retarget's results for DCC tools: a glTF binary with morph targets and curves, or an MDD cache",
+     blendmap::app::runExport},
 };
 
 // The top level only chooses the command: each command parses the rest of the line with its own options (and its

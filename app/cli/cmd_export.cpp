@@ -1,0 +1,77 @@
+// blendmap export: a retarget's results in a format a DCC opens without a script (issue 12).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+
+#include "app/cli/commands.h"
+#include "app/options/command_line.h"
+#include "app/options/option_spec.h"
+#include "core/export/gltf_export.h"
+#include "core/export/mdd.h"
+#include "core/export/retarget_folder.h"
+#include "core/export/rig_unit.h"
+#include "core/formats/pc2.h"
+#include "core/formats/rig_io.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace blendmap::app {
+
+int runExport(const std::vector<std::string>& args) {
+  using namespace options;
+  CLI::App a(
+      "Exports a retarget output folder for DCC tools. glb: the rig as a glTF 2.0 binary, its poses as morph targets\n"
+      "(names in extras.targetNames) keyed by curves.csv at the take's frame rate, in metres. mdd: mesh.pc2 as a\n"
+      "big-endian MDD point cache (rig units) for Houdini and Blender.",
+      "blendmap export");
+  setSynopsis(
+      a, "blendmap export --from <retarget out dir> --rig <rig> --format glb|mdd --out <file> [--rig-unit cm|mm|m]");
+  std::string from, rigPath, format, out, unit;
+  bool quiet = false;
+  add(a, TextOption{"from", "DIR", "output folder of `blendmap retarget --out` (curves.csv, mesh.pc2, report.json)"},
+      from);
+  add(a, TextOption{"rig", "PATH", "the rig folder or rig.json the take was retargeted on"}, rigPath);
+  add(a, ChoiceOption{"format", "", {"glb", "mdd"}, "what to write"}, format);
+  add(a, TextOption{"out", "PATH", "output file"}, out);
+  add(a, ChoiceOption{"rig-unit", "", {"cm", "mm", "m"}, "the rig's length unit (glb)", "guessed from the head's size"},
+      unit);
+  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  if (!parseCommandLine(a, args)) return 0;
+  for (const char* name : {"from", "rig", "format", "out"}) require(a, name);
+  const auto t0 = std::chrono::steady_clock::now();
+  const core::RetargetFolder folder = core::readRetargetFolder(from);
+  const core::Rig rig = core::loadRig(rigPath);
+  const Eigen::MatrixXd curves = core::curvesForRig(folder, rig);  // checks the vertex count and pose names too
+  const size_t frames = folder.curves.frameNumbers.size();
+  std::string what;
+  if (format == "mdd") {
+    const std::vector<Eigen::MatrixXd> meshes = core::readPc2(from + "/mesh.pc2");
+    core::writeFileAtomic(out, [&](std::ostream& o) { core::writeMdd(o, meshes, folder.fps); });
+    what = std::to_string(meshes.size()) + " frames of " + std::to_string(rig.numVertices()) + " points at " +
+           std::to_string(folder.fps) + " fps, rig units";
+  } else if (format == "glb") {
+    const bool guessed = unit.empty();
+    const core::RigUnit u = guessed ? core::guessRigUnit(rig) : core::parseRigUnit(unit);
+    if (guessed && !quiet)
+      std::printf(
+          "blendmap export: rig unit guessed as %s from the head's %.4g-unit bounding box (--rig-unit to "
+          "override)\n",
+          core::rigUnitName(u), rig.diagonal());
+    std::vector<double> times(frames);
+    const int first = folder.curves.frameNumbers.front();
+    for (size_t f = 0; f < frames; ++f) times[f] = (folder.curves.frameNumbers[f] - first) / folder.fps;
+    core::GltfExportOptions o;
+    o.metresPerUnit = core::metresPerUnit(u);
+    core::writeFileAtomic(out, core::gltfBinary(rig, curves, times, o));
+    what = std::to_string(rig.numPoses()) + " morph targets, " + std::to_string(frames) + " keys at " +
+           std::to_string(folder.fps) + " fps, rig unit " + core::rigUnitName(u);
+  } else {
+    throw core::Error("unknown export format '" + format + "'; use glb or mdd");
+  }
+  if (!quiet)
+    std::printf("blendmap export: wrote %s (%s) in %.0f ms\n", out.c_str(), what.c_str(),
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+
+}  // namespace blendmap::app
