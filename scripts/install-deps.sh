@@ -8,6 +8,7 @@ packages=(
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0 libepoxy-dev
   libtinygltf-dev  # glTF export (issue 12): Debian ships it as a shared library (TinyGLTF::TinyGLTF)
   libgtest-dev libbenchmark-dev
+  blender python3-numpy  # tests/core/blender_import_test.cpp imports our .glb with Blender's glTF add-on
   xvfb xauth ccache
   clang libclang-rt-dev  # the sanitizer build and the fuzzers (issue 10): clang, ASan/UBSan/libFuzzer runtimes
 )

@@ -14,6 +14,7 @@
 #include "core/formats/rig_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/format.h"
 
 namespace blendmap::app {
 
@@ -48,7 +49,7 @@ int runExport(const std::vector<std::string>& args) {
     const std::vector<Eigen::MatrixXd> meshes = core::readPc2(from + "/mesh.pc2");
     core::writeFileAtomic(out, [&](std::ostream& o) { core::writeMdd(o, meshes, folder.fps); });
     what = std::to_string(meshes.size()) + " frames of " + std::to_string(rig.numVertices()) + " points at " +
-           std::to_string(folder.fps) + " fps, rig units";
+           core::fmt("%g", folder.fps) + " fps, rig units";
   } else if (format == "glb") {
     const bool guessed = unit.empty();
     const core::RigUnit u = guessed ? core::guessRigUnit(rig) : core::parseRigUnit(unit);
@@ -64,7 +65,7 @@ int runExport(const std::vector<std::string>& args) {
     o.metresPerUnit = core::metresPerUnit(u);
     core::writeFileAtomic(out, core::gltfBinary(rig, curves, times, o));
     what = std::to_string(rig.numPoses()) + " morph targets, " + std::to_string(frames) + " keys at " +
-           std::to_string(folder.fps) + " fps, rig unit " + core::rigUnitName(u);
+           core::fmt("%g", folder.fps) + " fps, rig unit " + core::rigUnitName(u);
   } else {
     throw core::Error("unknown export format '" + format + "'; use glb or mdd");
   }

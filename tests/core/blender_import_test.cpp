@@ -1,0 +1,71 @@
+// The .glb of `blendmap export` opened by a real client: Debian's Blender (3.4, its own glTF add-on) imports it in
+// the background (tests/support/blender/read_glb.py) and reports the shape keys and their keyframes, which must be
+// the rig's pose names and, at every frame, the weights of curves.csv. Skips, saying why, without `blender`.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/export/retarget_folder.h"
+#include "core/formats/rig_io.h"
+#include "core/util/json.h"
+#include "support/test_support.h"
+#include "support/tiny_rig.h"
+
+namespace blendmap {
+namespace {
+
+using test::runCli;
+using test::runCommand;
+
+bool haveBlender() {
+  return runCommand("command -v blender >/dev/null 2>&1").exitCode == 0;
+}
+
+TEST(BlenderImport, ShapeKeysAndKeyedValuesMatchTheCurves) {
+  if (!haveBlender())
+    GTEST_SKIP() << "blender is not installed (apt-get install blender python3-numpy, or scripts/install-deps.sh)";
+  test::TempDir dir{"blendmap-blender"};
+  const std::string rig = test::writeTinyRig(dir.str("rig"));
+  const std::string take = test::writeTinyTake(dir.str("take.csv"), 24);
+  const std::string out = dir.str("out"), glb = dir.str("face.glb"), json = dir.str("blender.json");
+  auto r = runCli("retarget --rig '" + rig + "' --take '" + take + "' --fps 30 --out '" + out + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = runCli("export --from '" + out + "' --rig '" + rig + "' --format glb --rig-unit m --out '" + glb + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string script = test::sourceDir() + "/tests/support/blender/read_glb.py";
+  r = runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + script + "' -- '" + glb + "' '" +
+                 json + "' 30");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const core::Json result = core::Json::parseFile(json);
+  EXPECT_EQ(result.find("fps")->asNumber(), 30.0);
+  const core::Json& objects = *result.find("objects");
+  ASSERT_EQ(objects.size(), 1u) << r.output;
+  const core::Json& obj = objects.asArray()[0];
+
+  const core::Rig tiny = core::loadRig(rig);
+  EXPECT_EQ(obj.find("vertices")->asNumber(), tiny.numVertices());
+  std::vector<std::string> keys;
+  for (const core::Json& k : obj.find("shape_keys")->asArray()) keys.push_back(k.asString());
+  ASSERT_EQ(static_cast<int>(keys.size()), tiny.numPoses() + 1);  // Blender's "Basis" first
+  for (int p = 0; p < tiny.numPoses(); ++p) EXPECT_EQ(keys[p + 1], tiny.poseNames[p]);
+
+  const core::CurveTable curves = core::parseCurvesCsv(test::slurp(out + "/curves.csv"), "curves.csv");
+  const core::Json& fcurves = *obj.find("curves");
+  for (size_t c = 0; c < curves.poseNames.size(); ++c) {
+    const core::Json* keyed = fcurves.find(curves.poseNames[c]);
+    ASSERT_TRUE(keyed != nullptr) << "no animation on shape key " << curves.poseNames[c];
+    ASSERT_EQ(keyed->size(), curves.frameNumbers.size()) << curves.poseNames[c];
+    for (size_t f = 0; f < curves.frameNumbers.size(); ++f) {
+      const core::Json& key = keyed->asArray()[f];
+      EXPECT_NEAR(key.asArray()[0].asNumber(), curves.frameNumbers[f] - curves.frameNumbers[0], 1e-3)
+          << curves.poseNames[c] << " key " << f;
+      EXPECT_NEAR(key.asArray()[1].asNumber(), curves.values(static_cast<Eigen::Index>(f), c), 1e-6)
+          << curves.poseNames[c] << " frame " << f;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace blendmap
