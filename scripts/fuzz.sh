@@ -50,7 +50,12 @@ fuzz_one() {
   local t="$1" exe="$build/fuzz/fuzz_$1" corpus="$build/corpus/$1" artifacts="$build/artifacts/$1"
   local log="$build/logs/$1.log" before after last execs cov ft rate counts at new
   mkdir -p "$corpus" "$artifacts" "$build/logs"
-  before=$(find "$artifacts" -type f | wc -l)
+  touch "$log.start"
+  # Findings are crash-, leak-, timeout- and oom- files; slow-unit- files (an input over libFuzzer's 10 s report
+  # threshold, typically on a loaded machine) are listed apart and do not fail the run.
+  before=$(find "$artifacts" -type f ! -name 'slow-unit-*' | wc -l)
+  local slow_before
+  slow_before=$(find "$artifacts" -type f -name 'slow-unit-*' | wc -l)
   # Fork mode (one worker) keeps fuzzing after a finding; the worker's own timeout and memory limits still apply.
   (cd "$build" && "$exe" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
     -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 \
@@ -64,12 +69,20 @@ fuzz_one() {
   rate=$(sed -nE 's/.* exec\/s:? ([0-9]+) .*/\1/p' <<<"$last")
   counts=$(sed -nE 's/.* oom\/timeout\/crash: ([0-9]+\/[0-9]+\/[0-9]+).*/\1/p' <<<"$last")
   at=$(sed -nE 's/.* time: ([0-9]+)s.*/\1/p' <<<"$last")
-  after=$(find "$artifacts" -type f | wc -l)
+  after=$(find "$artifacts" -type f ! -name 'slow-unit-*' | wc -l)
   new=$((after - before))
+  local slow
+  slow=$(($(find "$artifacts" -type f -name 'slow-unit-*' | wc -l) - slow_before))
   {
     printf '%-14s execs %9s  cov %5s  ft %6s  exec/s %5s  (at %4ss)  oom/timeout/crash %-7s  new findings %d\n' "$t" \
       "${execs:-?}" "${cov:-?}" "${ft:-?}" "${rate:-?}" "${at:-?}" "${counts:-0/0/0}" "$new"
-    if [ "$new" -gt 0 ]; then ls -t "$artifacts" | head -n "$new" | sed "s|^|    $artifacts/|" || true; fi
+    if [ "$new" -gt 0 ]; then
+      find "$artifacts" -type f ! -name 'slow-unit-*' -newer "$log.start" | sed "s|^|    |" || true
+    fi
+    if [ "$slow" -gt 0 ]; then
+      echo "    $slow slow input(s) (over 10 s once, not failures; time them alone with $exe <file>):"
+      find "$artifacts" -type f -name 'slow-unit-*' -newer "$log.start" | sed "s|^|      |" || true
+    fi
   } >"$build/logs/$t.summary"
   cat "$build/logs/$t.summary"
 }
