@@ -1,6 +1,8 @@
 // The .glb of `blendmap export` opened by a real client: Debian's Blender (3.4, its own glTF add-on) imports it in
 // the background (tests/support/blender/read_glb.py) and reports the shape keys and their keyframes, which must be
-// the rig's pose names and, at every frame, the weights of curves.csv. Skips, saying why, without `blender`.
+// the rig's pose names and, at every frame, the weights of curves.csv; and the mesh Blender evaluates at a few frames
+// must be the OBJ rig driven by those curves (vertex order, units and axes survive). Skips, saying why, without
+// `blender`.
 
 #include <gtest/gtest.h>
 
@@ -36,7 +38,7 @@ TEST(BlenderImport, ShapeKeysAndKeyedValuesMatchTheCurves) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const std::string script = test::sourceDir() + "/tests/support/blender/read_glb.py";
   r = runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + script + "' -- '" + glb + "' '" +
-                 json + "' 30");
+                 json + "' 30 0,11,23");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const core::Json result = core::Json::parseFile(json);
   EXPECT_EQ(result.find("fps")->asNumber(), 30.0);
@@ -64,6 +66,25 @@ TEST(BlenderImport, ShapeKeysAndKeyedValuesMatchTheCurves) {
       EXPECT_NEAR(key.asArray()[1].asNumber(), curves.values(static_cast<Eigen::Index>(f), c), 1e-6)
           << curves.poseNames[c] << " frame " << f;
     }
+  }
+
+  // The evaluated mesh: neutral + sum w delta of the OBJ rig (metres: --rig-unit m), vertex by vertex.
+  const core::Json& meshes = *obj.find("meshes");
+  for (int f : {0, 11, 23}) {
+    const core::Json* flat = meshes.find(std::to_string(f));
+    ASSERT_TRUE(flat != nullptr) << "frame " << f;
+    ASSERT_EQ(flat->size(), 3u * tiny.numVertices());
+    Eigen::VectorXd w(tiny.numPoses());
+    for (int p = 0; p < tiny.numPoses(); ++p) {
+      const auto it = std::find(curves.poseNames.begin(), curves.poseNames.end(), tiny.poseNames[p]);
+      w[p] = curves.values(f, it - curves.poseNames.begin());
+    }
+    const Eigen::MatrixXd expected = tiny.evaluate(w);
+    double worst = 0.0;
+    for (int v = 0; v < tiny.numVertices(); ++v)
+      for (int k = 0; k < 3; ++k)
+        worst = std::max(worst, std::abs(flat->asArray()[3 * v + k].asNumber() - expected(v, k)));
+    EXPECT_LT(worst, 1e-5 * tiny.diagonal()) << "frame " << f;
   }
 }
 

@@ -1,8 +1,9 @@
 # Run by tests/core/blender_import_test.cpp as
-#   blender -b --factory-startup --python read_glb.py -- <in.glb> <out.json> <fps>
+#   blender -b --factory-startup --python read_glb.py -- <in.glb> <out.json> <fps> [<frame>,<frame>,...]
 # Imports a .glb with Blender's own glTF add-on into a scene at <fps> (glTF times are seconds; Blender's importer
 # turns them into frames at the scene's rate, as a user sets it before importing) and writes what a user would see:
-# every mesh object's shape-key names and the keyframes (frame, value) of each key's `value` curve.
+# every mesh object's shape-key names and the keyframes (frame, value) of each key's `value` curve, and at the listed
+# frames its evaluated vertices in world space, converted back to glTF's axes (Blender's +Z up is glTF's +Y).
 import json
 import sys
 
@@ -14,7 +15,9 @@ if not hasattr(numpy, "bool"):
 
 import bpy
 
-glb, out, fps = sys.argv[sys.argv.index("--") + 1:][:3]
+args = sys.argv[sys.argv.index("--") + 1:]
+glb, out, fps = args[:3]
+frames = [int(f) for f in args[3].split(",")] if len(args) > 3 and args[3] else []
 bpy.ops.wm.read_factory_settings(use_empty=True)
 bpy.context.scene.render.fps = int(round(float(fps)))
 bpy.context.scene.render.fps_base = 1.0
@@ -33,6 +36,17 @@ for obj in bpy.data.objects:
             if fc.data_path.startswith('key_blocks["') and fc.data_path.endswith('"].value'):
                 name = fc.data_path[len('key_blocks["'):-len('"].value')]
                 entry["curves"][name] = [[p.co[0], p.co[1]] for p in fc.keyframe_points]
+    entry["meshes"] = {}
+    for frame in frames:
+        scene.frame_set(frame)
+        evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+        mesh = evaluated.to_mesh()
+        flat = []
+        for v in mesh.vertices:
+            w = evaluated.matrix_world @ v.co
+            flat += [w.x, w.z, -w.y]
+        evaluated.to_mesh_clear()
+        entry["meshes"][str(frame)] = flat
     result["objects"].append(entry)
 with open(out, "w") as f:
     json.dump(result, f)
