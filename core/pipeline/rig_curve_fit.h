@@ -9,14 +9,15 @@
 //
 //   minimise  sum_{v in vertices} |sum_p w_p delta_p(v) - (X(v) - P0(v))|^2     subject to  lower <= w_p <= upper
 //
-// This is exactly the global solver's objective with every chosen vertex as a "marker" (align/pose_weight_fit.h),
-// so the same code fits it: the P by P Gram matrix of the pose deltas over the vertices is summed once at
-// construction, a frame only builds its right-hand side (O(#vertices P)) and solves the P-unknown box QP exactly.
+// This is the global solver's objective (align/pose_weight_fit.h) with every chosen vertex as a marker, and the same
+// bounded QP solves it (math/bounded_qp.h, exact). Unlike the global solver no vertex is ever missing, so the pose
+// deltas are kept as one dense 3#vertices by P matrix A and its P by P Gram matrix H = A^T A is formed once at
+// construction; a frame only forms its right-hand side g = A^T r (one matrix-vector product over the vertices), and
+// its residual from w^T H w - 2 g^T w + r^T r.
 
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/align/pose_weight_fit.h"
 #include "core/formats/rig.h"
 
 namespace blendmap::core {
@@ -35,8 +36,8 @@ struct RigCurveFitResult {
 
 class RigCurveFit {
  public:
-  /// Keeps the pose deltas at `vertices` (0-based rig vertex indices, e.g. Rig::movingVertices()) and their Gram
-  /// matrix. Throws Error on bounds with lower > upper or a vertex outside the rig.
+  /// Keeps the pose deltas at `vertices` (0-based rig vertex indices, e.g. Rig::movingVertices(); 24 P bytes per
+  /// vertex) and their Gram matrix. Throws Error on bounds with lower > upper or a vertex outside the rig.
   RigCurveFit(const Rig& rig, std::vector<int> vertices, const RigCurveFitOptions& options = {});
 
   /// Fits the weights to one blended mesh `mesh` (#V by 3, rig units). `w` (P) warm-starts the solve when it has P
@@ -47,15 +48,17 @@ class RigCurveFit {
   RigCurveFitResult residual(const Eigen::MatrixXd& mesh, const Eigen::VectorXd& w) const;
 
   const std::vector<int>& vertices() const { return vertices_; }
-  int numPoses() const { return fit_.numPoses(); }
+  int numPoses() const { return static_cast<int>(A_.cols()); }
 
  private:
-  Eigen::MatrixXd displacement(const Eigen::MatrixXd& mesh) const;
+  /// r (3#vertices): the mesh's displacement from the neutral at the vertices, x y z per vertex.
+  Eigen::VectorXd displacement(const Eigen::MatrixXd& mesh) const;
 
   const Rig& rig_;
   std::vector<int> vertices_;
   RigCurveFitOptions options_;
-  PoseWeightFit fit_;
+  Eigen::MatrixXd A_;  ///< 3#vertices by P: row 3i+k is axis k of every pose's delta at vertices_[i]
+  Eigen::MatrixXd H_;  ///< P by P: A^T A
 };
 
 }  // namespace blendmap::core
