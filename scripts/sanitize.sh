@@ -16,14 +16,11 @@ fuzz_seconds="${1:-20}"
 
 "$root/scripts/install-deps.sh"
 build="$root/build-asan"
-launcher=()
-if command -v ccache >/dev/null 2>&1; then
-  export CCACHE_BASEDIR="$root"
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-fi
-CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# shellcheck source=scripts/configure.sh
+source "$root/scripts/configure.sh"
+CC=clang CXX=clang++ configure "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
-  -DBLENDMAP_SANITIZE=ON -DBLENDMAP_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+  -DBLENDMAP_SANITIZE=ON -DBLENDMAP_BUILD_BENCHMARKS=OFF
 ninja -C "$build" -j"$(nproc)"
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:symbolize=1}"
