@@ -230,10 +230,13 @@ void checkRigFolder(std::string_view data) {
   const fs::path dir = scratchDir() / "rig";
   clearFolder(dir);
   for (const PackedFile& f : unpackRigFolder(data)) {
+    // A later entry of the same name replaces an earlier one; without the removal a file would be written through
+    // an earlier symlink of that name into wherever it points (the fuzzer found that: a harness error, not ours).
+    std::error_code ec;
+    fs::remove(dir / f.name, ec);
     if (f.linkTarget.empty()) {
       writeBytes(dir / f.name, f.text);
     } else {
-      std::error_code ec;
       fs::create_symlink(f.linkTarget, dir / f.name, ec);
     }
   }

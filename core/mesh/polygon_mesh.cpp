@@ -110,7 +110,10 @@ PolygonMesh::PolygonMesh(const Eigen::MatrixXd& vertices, const std::vector<int>
     m.refused.push_back(f);
     handles.clear();
     for (int v : corners) {
-      const OpenMesh::VertexHandle copy = m.mesh.add_vertex(m.mesh.point(OpenMesh::VertexHandle(v)));
+      // By value: add_vertex may grow the point array, and a reference into it would then dangle (found by
+      // fuzz_obj under AddressSanitizer: a heap use after free).
+      const OmMesh::Point point = m.mesh.point(OpenMesh::VertexHandle(v));
+      const OpenMesh::VertexHandle copy = m.mesh.add_vertex(point);
       m.original.push_back(v);
       copyOf.emplace_back(v, copy.idx());
       handles.push_back(copy);

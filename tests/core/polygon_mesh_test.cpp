@@ -126,6 +126,20 @@ TEST(PolygonMesh, ThreeTrianglesOnOneEdgeRefuseOneAndKeepEveryNeighbour) {
   expectMatchesFaceLists(p, f.offsets, f.indices);
 }
 
+TEST(PolygonMesh, ManyRefusedFacesGrowTheMeshSafely) {
+  // Every refused face gets fresh copies of its corners, so 200 copies of one triangle add 597 vertices to a mesh
+  // reserved for 3. Found by fuzz_obj: the copies were made from a reference into OpenMesh's point array, which the
+  // growth freed (a heap use after free that the sanitizer suite reports; here the result is checked too).
+  Faces f;
+  for (int k = 0; k < 200; ++k) f.add({0, 1, 2});
+  const Eigen::MatrixXd p = randomPoints(3);
+  const PolygonMesh mesh(p, f.offsets, f.indices);
+  EXPECT_EQ(mesh.refusedFaces().size(), 199u);
+  for (int v = 0; v < 3; ++v) EXPECT_EQ(mesh.oneRing(v).size(), 2u) << "vertex " << v;
+  EXPECT_EQ(mesh.edges().size(), 3u);
+  expectMatchesFaceLists(p, f.offsets, f.indices);
+}
+
 TEST(PolygonMesh, FlippedNeighboursCornersTouchingAClosedFanAndRepeatedCornersAreCountedNotLost) {
   // A closed hexagonal fan around vertex 0 (0 becomes interior), then: a triangle touching 0 (complex vertex), a
   // face wound against its neighbour (reuses the directed edge 1 -> 2), a face repeating a corner, a two-corner
