@@ -281,7 +281,11 @@ class SceneParser {
       } else {
         return;
       }
-      attr = attr.substr(attr.find('.'));
+      // A plug without an attribute ("setAttr nodeName ...") sets nothing we read (found by fuzz_take_maya: the
+      // substr past npos threw std::out_of_range).
+      const size_t dot = attr.find('.');
+      if (dot == std::string_view::npos) return;
+      attr = attr.substr(dot);
     }
     attr.remove_prefix(1);
     if (kind == Kind::Curve) {

@@ -26,6 +26,18 @@ using test::errorOf;
 
 const std::string kHeader = test::kMayaSceneHeader;
 
+TEST(TakeMaya, ASetAttrOfANodeWithoutAnAttributeIsIgnored) {
+  // Found by fuzz_take_maya: `setAttr "Nose" ...` (a plug without ".attr") threw std::out_of_range.
+  TempDir dir("maya-test");
+  std::string text = test::twoMarkerMayaScene();
+  const std::string end = "// End of hand.ma\n";
+  text.insert(text.find(end), "setAttr \"Nose\" 1;\nsetAttr \"Nose_translateX\" -k on;\n");
+  MayaTakeInfo info;
+  const Take t = readTakeMaya(dir.write("hand.ma", text), {}, info);
+  EXPECT_EQ(t.numMarkers(), 2);
+  EXPECT_EQ(t.numFrames(), 4);
+}
+
 TEST(TakeMaya, TwoMarkersWrappedKeyLists) {
   TempDir dir("maya-test");
   const std::string path = dir.write("hand.ma", test::twoMarkerMayaScene());
