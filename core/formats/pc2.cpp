@@ -82,8 +82,15 @@ std::vector<Eigen::MatrixXd> readPc2(const std::string& path, Pc2Header* headerO
                 std::to_string(h.points) + " points x " + std::to_string(h.samples) + " samples promise " + promised +
                 ")");
   }
+  if (h.samples == 0) {
+    // Nothing to read, and nothing to allocate: a header may name a billion points over no samples (found by
+    // fuzz_pc2: the one-frame read buffer alone asked for 14 GB).
+    if (headerOut) *headerOut = h;
+    return {};
+  }
+  // The frames, and the one-frame read buffer (12 bytes per point).
   checkMemoryLimit(
-      static_cast<double>(h.samples) * (24.0 * h.points + 64.0), limits, path,
+      static_cast<double>(h.samples) * (24.0 * h.points + 64.0) + 12.0 * h.points, limits, path,
       "the point cache (" + std::to_string(h.samples) + " samples x " + std::to_string(h.points) + " points)");
   in.seekg(32);
   std::vector<Eigen::MatrixXd> frames(h.samples, Eigen::MatrixXd(h.points, 3));

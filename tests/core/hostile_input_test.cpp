@@ -261,6 +261,12 @@ TEST(HostileInput, Pc2SizesAreCheckedAgainstTheFileBeforeAllocating) {
     EXPECT_TRUE(startsWith(msg, path + ": ")) << msg;
     EXPECT_TRUE(contains(msg, "truncated")) << msg;
   }
+  // A billion points over no samples: an empty cache, read without allocating anything (found by fuzz_pc2: the
+  // one-frame read buffer asked for 14 GB before).
+  const std::string empty = dir.write("empty.pc2", pc2Header(1'200'000'000, 0));
+  Pc2Header h;
+  EXPECT_TRUE(readPc2(empty, &h).empty());
+  EXPECT_EQ(h.points, 1'200'000'000);
   // Non-finite or absurd positions in a truth cache are refused naming the sample and point.
   std::string ok = pc2Header(2, 1);
   for (float v : {1.0f, 2.0f, 3.0f, 4.0f, std::numeric_limits<float>::quiet_NaN(), 6.0f})
