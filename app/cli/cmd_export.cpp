@@ -34,7 +34,9 @@ int runExport(const std::vector<std::string>& args) {
   add(a, TextOption{"rig", "PATH", "the rig folder or rig.json the take was retargeted on"}, rigPath);
   add(a, ChoiceOption{"format", "", {"glb", "mdd"}, "what to write"}, format);
   add(a, TextOption{"out", "PATH", "output file"}, out);
-  add(a, ChoiceOption{"rig-unit", "", {"cm", "mm", "m"}, "the rig's length unit (glb)", "guessed from the head's size"},
+  add(a,
+      ChoiceOption{"rig-unit", "", core::kRigUnitNames.names(), "the rig's length unit (glb)",
+                   "guessed from the head's size"},
       unit);
   add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
   if (!parseCommandLine(a, args)) return 0;

@@ -5,22 +5,11 @@
 namespace blendmap::core {
 
 const char* rigUnitName(RigUnit unit) {
-  switch (unit) {
-    case RigUnit::Centimetre:
-      return "cm";
-    case RigUnit::Millimetre:
-      return "mm";
-    case RigUnit::Metre:
-      return "m";
-  }
-  return "?";
+  return kRigUnitNames.name(unit).data();  // the table's names are string literals
 }
 
 RigUnit parseRigUnit(const std::string& text) {
-  if (text == "cm") return RigUnit::Centimetre;
-  if (text == "mm") return RigUnit::Millimetre;
-  if (text == "m") return RigUnit::Metre;
-  throw Error("unknown rig unit '" + text + "'; use cm, mm or m");
+  return kRigUnitNames.parse(text);
 }
 
 double metresPerUnit(RigUnit unit) {

@@ -4,14 +4,17 @@
 #include <string>
 
 #include "core/formats/rig.h"
+#include "core/util/enum_names.h"
 
 namespace blendmap::core {
 
 enum class RigUnit { Centimetre, Millimetre, Metre };
+inline constexpr EnumNames<RigUnit, 3> kRigUnitNames{
+    "rig unit", {{{RigUnit::Centimetre, "cm"}, {RigUnit::Millimetre, "mm"}, {RigUnit::Metre, "m"}}}};
 
 /// "cm", "mm", "m".
 const char* rigUnitName(RigUnit unit);
-/// Parses "cm", "mm" or "m"; throws Error listing them otherwise.
+/// Parses "cm", "mm" or "m"; throws Error "unknown rig unit 'x' (use cm, mm or m)" otherwise.
 RigUnit parseRigUnit(const std::string& text);
 /// Metres per rig unit (0.01 for centimetres).
 double metresPerUnit(RigUnit unit);

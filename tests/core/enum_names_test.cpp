@@ -11,6 +11,7 @@
 
 #include "core/align/alignment.h"
 #include "core/blend/pose_set_blender.h"
+#include "core/export/rig_unit.h"
 #include "core/math/pose_pair_qp.h"
 #include "core/model/feature_graph.h"
 #include "core/retarget/frame_solution.h"
@@ -44,10 +45,10 @@ TEST(EnumNames, CoreTablesRoundTrip) {
   expectRoundTrip(kSetBlendModeNames, {SetBlendMode::Partition, SetBlendMode::PerPose}, {"partition", "per-pose"});
   expectRoundTrip(kDisplacementReferenceNames, {DisplacementReference::RigNeutral, DisplacementReference::NeutralFrame},
                   {"rig", "take"});
-  expectRoundTrip(kSolverKindNames,
-                  {SolverKind::Bp, SolverKind::Independent, SolverKind::Global, SolverKind::PoseSets},
+  expectRoundTrip(kSolverKindNames, {SolverKind::Bp, SolverKind::Independent, SolverKind::Global, SolverKind::PoseSets},
                   {"bp", "independent", "global", "sets"});
   EXPECT_EQ(test::errorOf([] { parseSolverKind("BP"); }), "unknown solver 'BP' (use bp, independent, global or sets)");
+  expectRoundTrip(kRigUnitNames, {RigUnit::Centimetre, RigUnit::Millimetre, RigUnit::Metre}, {"cm", "mm", "m"});
 }
 
 TEST(EnumNames, AliasesParseButAreNotWrittenOrListed) {
