@@ -91,11 +91,10 @@ int runEval(const std::vector<std::string>& args) {
     const std::string& dir = animface;
     if (want("jaw"))
       takes.push_back(animFaceTake(rig, "animface_jaw", "AnimFace Jaw (real optical mocap, 41 markers)",
-                                   dir + "/JawMoCap.ma", map, "", holdout, stride));
+                                   dir + "/JawMoCap.ma", map, holdout, stride));
     if (want("eyebrows"))
       takes.push_back(animFaceTake(rig, "animface_eyebrows", "AnimFace Eyebrows (real optical mocap, 41 markers)",
-                                   dir + "/EyebrowsMoCap.ma", map, "NoseTop,NoseHead,NoseHead_L,NoseHead_R", holdout,
-                                   stride));
+                                   dir + "/EyebrowsMoCap.ma", map, holdout, stride));
   }
   if (!takePath.empty()) takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions));
   if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink, --animface or --take)");

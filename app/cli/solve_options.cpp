@@ -60,7 +60,6 @@ constexpr RealOption kTolerance{"tolerance",
 constexpr FlagOption kColdStart{"cold-start", "start every frame's BP from zero messages (default: warm start)"};
 const ChoiceOption kWeights{
     "weights", "simplex", {"simplex", "box"}, "pose weights: convex with the neutral (paper) or each in [0, 1]"};
-constexpr FlagOption kRawCosts{"raw-costs", "do not normalise costs by |patch| * sigma^2"};
 const ChoiceOption kGraph{"graph",
                           "",
                           {"geodesic", "knn", "mesh"},
@@ -114,7 +113,6 @@ void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
   add(app, kTolerance, v.tolerance);
   add(app, kColdStart, v.coldStart);
   v.weightsOption = add(app, kWeights, v.weights);
-  add(app, kRawCosts, v.rawCosts);
   add(app, kGraph, v.graph);
   add(app, kK, v.k);
   add(app, kDense, v.dense);
@@ -147,19 +145,15 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
   const core::WeightDomain domain = v.weights == "simplex" ? core::WeightDomain::Simplex : core::WeightDomain::Box;
   job.setup.cost.domain = domain;
   if (v.weightsOption->count() > 0) job.params.sets.domain = domain;  // else the pose-set solver's own default
-  job.setup.cost.normalise = !v.rawCosts;
   job.setup.graph.kind = core::parseGraphKind(!v.graph.empty() ? v.graph : v.dense ? "mesh" : "geodesic");
   job.setup.graph.k = v.k;
   job.setup.blend.ownVertex = v.dense;
   job.setup.poseBlend.mode = v.blend == "per-pose" ? core::SetBlendMode::PerPose : core::SetBlendMode::Partition;
   job.setup.poseBlend.consensusOffSurface = v.consensus;
   job.setup.blend.radius = v.blendRadius;
-  job.setup.alignment.neutralFrame = v.take.neutralFrame;
-  job.setup.alignment.stableMarkers = v.take.stableMarkers();
+  v.take.applyTo(job.setup);
   job.setup.alignment.stabilize = !v.noStabilize;
   job.setup.alignment.expressionRounds = v.compensate;
-  job.setup.alignment.reference =
-      v.take.takeDisplacement() ? core::DisplacementReference::NeutralFrame : core::DisplacementReference::RigNeutral;
   job.holdout = v.holdout;
   job.setup.threads = v.threads;
   job.params.bp.threads = job.setup.threads;  // 0: all cores on large (dense) graphs, one thread otherwise

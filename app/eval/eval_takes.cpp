@@ -34,8 +34,7 @@ EvalTake ictLiveLinkTake(const core::Rig& rig, const std::string& liveLinkCsv, i
 }
 
 EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::string& title,
-                      const std::string& maPath, const std::string& mapPath, const std::string& stable, int holdout,
-                      int stride) {
+                      const std::string& maPath, const std::string& mapPath, int holdout, int stride) {
   EvalTake t;
   t.name = name;
   t.title = title;
@@ -54,8 +53,9 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
   const core::MarkerMap map = core::readMarkerMap(mapPath, rig.numVertices());
   t.vertices = core::resolveMarkerVertices(take, &map, rig.numVertices());
   t.take = std::make_shared<const core::Take>(std::move(take));
-  t.baseOptions = "--displacement take --holdout " + std::to_string(holdout);
-  if (!stable.empty()) t.baseOptions += " --stable " + stable;
+  // The defaults decide displacement (the actor's own neutral) and stable markers (the take's rigid cluster) from
+  // the data, as for any user (issue 11): no per-take options but the held-out markers.
+  t.baseOptions = "--holdout " + std::to_string(holdout);
   return t;
 }
 

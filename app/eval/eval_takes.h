@@ -13,12 +13,11 @@ namespace blendmap::app {
 /// motion, a millimetre take, seed 1, 30 neutral lead-in frames. `holdout` > 0 adds --holdout to every variant.
 EvalTake ictLiveLinkTake(const core::Rig& rig, const std::string& liveLinkCsv, int holdout = 0);
 
-/// An AnimFace Maya ASCII take on the rig through `mapPath`, with displacement transfer relative to the take's
-/// neutral frame, stabilised on `stable` markers (comma-separated; empty = automatic), every `holdout`-th marker
+/// An AnimFace Maya ASCII take on the rig through `mapPath` with retarget's defaults (they choose displacement
+/// transfer from the take's neutral and the take's rigid cluster as stable markers), every `holdout`-th marker
 /// hidden, every `stride`-th frame kept (1 = all).
 EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::string& title,
-                      const std::string& maPath, const std::string& mapPath, const std::string& stable, int holdout,
-                      int stride);
+                      const std::string& maPath, const std::string& mapPath, int holdout, int stride);
 
 /// Any take file (markers named v<index> or a map), with an optional truth PC2; `baseOptions` as in EvalTake.
 EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::string& mapPath,

@@ -29,8 +29,14 @@ inline constexpr IntOption kMaxSweeps{"max-sweeps",
 inline constexpr RealOption kDamping{
     "damping", "D", 0.0, lim::kDamping.min, lim::kDamping.max, "BP message damping: m = (1 - D) m_new + D m_old"};
 
-// The take's alignment (core::AlignmentOptions) and frame rate.
+// The take's alignment (core::AlignmentOptions), cost scale (core::CostOptions) and frame rate.
 extern const ChoiceOption kDisplacement;
+extern const ChoiceOption kStableChoice;
+extern const ChoiceOption kCostScale;
+inline constexpr TextOption kNeutralFrames{"neutral-frames", "A-B",
+                                           "neutral reference: the per-marker median of take frames A..B (each "
+                                           "rigidly aligned to A), so one noisy frame does not offset the take",
+                                           "--neutral-frame alone"};
 inline constexpr TextOption kStable{"stable", "M1,M2,...", "markers used to remove head motion",
                                     "the markers poses move least"};
 inline constexpr IntOption kNeutralFrame{"neutral-frame",
@@ -53,14 +59,19 @@ struct SolveParamOptions {
 };
 void declare(CLI::App& app, SolveParamOptions& values);
 
-/// --displacement, --stable, --neutral-frame, --fps as parsed.
+/// --displacement, --stable, --stable-choice, --neutral-frame(s), --cost-scale, --fps as parsed.
 struct TakeOptions {
-  std::string displacement;  ///< "rig" (method.md) or "take" (the take's own neutral frame; real actors)
-  std::string stable;        ///< comma-separated marker names ("": chosen automatically)
-  int neutralFrame = -1;     ///< take frame number (-1: the first frame)
+  std::string displacement;   ///< auto (decided from the data), rig (method.md) or take (the take's own neutral)
+  std::string stable;         ///< comma-separated marker names ("": chosen automatically)
+  std::string stableChoice;   ///< auto, rig or take: how they are chosen automatically
+  int neutralFrame = -1;      ///< take frame number (-1: the first frame)
+  std::string neutralFrames;  ///< "A-B" or "A" ("": neutralFrame alone)
+  std::string costScale;      ///< take, rig or raw
   double fps = 0;
-  bool takeDisplacement() const { return displacement == "take"; }
   std::vector<std::string> stableMarkers() const;
+  /// Writes the alignment and cost-scale choices into `setup`. Throws UsageError for a malformed --neutral-frames
+  /// or one that disagrees with --neutral-frame.
+  void applyTo(core::RetargetSetup& setup) const;
 };
 void declare(CLI::App& app, TakeOptions& values);
 

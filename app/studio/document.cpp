@@ -42,9 +42,12 @@ void checkExists(const std::string& path, const std::string& what) {
 }  // namespace
 
 core::RetargetSetup DocumentSource::applyTo(core::RetargetSetup setup) const {
-  if (takeDisplacement) setup.alignment.reference = core::DisplacementReference::NeutralFrame;
+  setup.alignment.reference = displacement;
   if (!stableMarkers.empty()) setup.alignment.stableMarkers = stableMarkers;
+  setup.alignment.stable.choice = stableChoice;
   if (neutralFrame >= 0) setup.alignment.neutralFrame = neutralFrame;
+  setup.alignment.neutralFrameLast = neutralFrameLast;
+  setup.cost.scale = costScale;
   return setup;
 }
 

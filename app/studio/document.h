@@ -33,15 +33,19 @@ struct DocumentSource {
   /// Map corrections made in the studio and not yet saved to a map file: marker name -> rig vertex, applied over
   /// the map file (or the embedded default's map, or the `v<index>` names). Saved in sessions so none are lost.
   std::vector<std::pair<std::string, int>> mapEdits;
-  /// Alignment choices that belong to the take (blendmap retarget's --displacement, --stable, --neutral-frame):
-  /// real actors (AnimFace) need displacements from the take's own neutral frame.
-  bool takeDisplacement = false;
+  /// Alignment and cost choices that belong to the take (blendmap retarget's --displacement, --stable,
+  /// --stable-choice, --neutral-frame(s), --cost-scale); the defaults decide from the data as the command line does.
+  core::DisplacementReference displacement = core::DisplacementReference::Auto;
   std::vector<std::string> stableMarkers;  ///< markers that remove head motion (empty: chosen automatically)
-  int neutralFrame = -1;                   ///< take frame number of the neutral (-1: the first frame)
+  core::StableChoice stableChoice = core::StableChoice::Auto;  ///< how they are chosen automatically
+  int neutralFrame = -1;      ///< take frame number of the neutral, or the window's first (-1: the first frame)
+  int neutralFrameLast = -1;  ///< last frame number of the neutral window (-1: neutralFrame alone)
+  core::CostScale costScale = core::CostScale::Take;  ///< what k_s and k_t are relative to
   bool operator==(const DocumentSource& o) const {
     return demo == o.demo && rig == o.rig && take == o.take && map == o.map && truth == o.truth && fps == o.fps &&
-           mapEdits == o.mapEdits && takeDisplacement == o.takeDisplacement && stableMarkers == o.stableMarkers &&
-           neutralFrame == o.neutralFrame;
+           mapEdits == o.mapEdits && displacement == o.displacement && stableMarkers == o.stableMarkers &&
+           stableChoice == o.stableChoice && neutralFrame == o.neutralFrame && neutralFrameLast == o.neutralFrameLast &&
+           costScale == o.costScale;
   }
   /// The source's alignment choices applied over `setup`.
   core::RetargetSetup applyTo(core::RetargetSetup setup) const;

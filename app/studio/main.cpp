@@ -157,9 +157,16 @@ int run(int argc, char** argv) {
   if (!parseCommandLine(a, argsFrom(argc, argv, 1))) return studio::kExitOk;
 
   o.source.fps = take.fps;
-  o.source.takeDisplacement = take.takeDisplacement();
-  o.source.stableMarkers = take.stableMarkers();
-  o.source.neutralFrame = take.neutralFrame;
+  {
+    core::RetargetSetup setup;
+    take.applyTo(setup);
+    o.source.displacement = setup.alignment.reference;
+    o.source.stableMarkers = setup.alignment.stableMarkers;
+    o.source.stableChoice = setup.alignment.stable.choice;
+    o.source.neutralFrame = setup.alignment.neutralFrame;
+    o.source.neutralFrameLast = setup.alignment.neutralFrameLast;
+    o.source.costScale = setup.cost.scale;
+  }
   solve.applyTo(o.params);
   if (unlit) o.view.layers.lit = false;
   if (mapMode || !o.startupMarker.empty()) o.view.mapEdit.active = true;

@@ -55,6 +55,9 @@ double checked(double v, const std::string& quotedName, core::ValueRange range) 
 
 // What a session may hold beyond the solve settings (those use the command line's, core/retarget/solve_limits.h).
 constexpr core::ValueRange kVersion{1, 1e9};
+// Version 2 (issue 11): displacement "auto", cost_scale, stable_choice, neutral_frame_last. A version-1 session said
+// nothing of them and was solved with the rig's neutral and the rig's cost scale, so it reopens with those.
+constexpr int kSessionVersion = 2;
 constexpr core::ValueRange kVertex{0, 1e9};         // a rig vertex index (the rig checks its own size on open)
 constexpr core::ValueRange kCoordinate{-1e9, 1e9};  // camera target, rig units
 constexpr core::ValueRange kAngle{-1e6, 1e6};       // camera yaw and pitch, radians
@@ -142,22 +145,25 @@ core::Json vec3(const Eigen::Vector3f& v) {
 core::Json sessionToJson(const Session& s, const std::string& sessionPath) {
   core::Json j = core::Json::object();
   j.set("format", kFormat);
-  j.set("version", 1);
+  j.set("version", kSessionVersion);
   core::Json doc = core::Json::object();
   doc.set("demo", s.source.demo);
+  doc.set("displacement", core::kDisplacementReferenceNames.str(s.source.displacement));
+  doc.set("stable_choice", core::kStableChoiceNames.str(s.source.stableChoice));
+  doc.set("cost_scale", core::kCostScaleNames.str(s.source.costScale));
   if (!s.source.demo) {
     putPath(doc, "rig", s.source.rig, sessionPath);
     putPath(doc, "take", s.source.take, sessionPath);
     putPath(doc, "map", s.source.map, sessionPath);
     putPath(doc, "truth", s.source.truth, sessionPath);
     doc.set("fps", s.source.fps);
-    if (s.source.takeDisplacement) doc.set("displacement", "take");
     if (!s.source.stableMarkers.empty()) {
       core::Json st = core::Json::array();
       for (const auto& m : s.source.stableMarkers) st.push(m);
       doc.set("stable", st);
     }
     if (s.source.neutralFrame >= 0) doc.set("neutral_frame", s.source.neutralFrame);
+    if (s.source.neutralFrameLast >= 0) doc.set("neutral_frame_last", s.source.neutralFrameLast);
   }
   if (!s.source.mapEdits.empty()) {
     core::Json edits = core::Json::array();
@@ -218,24 +224,32 @@ Session sessionFromJson(const core::Json& j, const std::string& sessionPath) {
   Session s;
   try {
     const Section top(&j, "");
-    if (const double version = top.number("version", 1, kVersion); version > 1)
+    const double version = top.number("version", 1, kVersion);
+    if (version > kSessionVersion)
       throw core::Error("saved by a newer blendmap-studio (version " + numberText(version) + "); update the studio");
     if (const Section d = top.section("document"); d) {
       s.source.demo = d.flag("demo", true);
+      const bool v1 = version < 2;
+      auto choice = [&](const char* key, const auto& names, const char* fallback) {
+        const std::string text = d.string(key, fallback);
+        if (!names.find(text))
+          throw core::Error(d.name(key) + " must be " + core::joinNames(names.names()) + " (got \"" + text + "\")");
+        return names.parse(text);
+      };
+      s.source.displacement = choice("displacement", core::kDisplacementReferenceNames, v1 ? "rig" : "auto");
+      s.source.stableChoice = choice("stable_choice", core::kStableChoiceNames, v1 ? "rig" : "auto");
+      s.source.costScale = choice("cost_scale", core::kCostScaleNames, v1 ? "rig" : "take");
       if (!s.source.demo) {
         s.source.rig = getPath(d, "rig", sessionPath);
         s.source.take = getPath(d, "take", sessionPath);
         s.source.map = getPath(d, "map", sessionPath);
         s.source.truth = getPath(d, "truth", sessionPath);
         s.source.fps = d.number("fps", 60.0, lim::kFps);
-        const std::string displacement = d.string("displacement", "rig");
-        if (displacement != "rig" && displacement != "take")
-          throw core::Error(d.name("displacement") + " must be \"rig\" or \"take\" (got \"" + displacement + "\")");
-        s.source.takeDisplacement = displacement == "take";
         if (const core::Json* st = d.array("stable"))
           for (size_t i = 0; i < st->size(); ++i)
             s.source.stableMarkers.push_back(st->asArray()[i].asString(quoted(indexed(d.path("stable"), i))));
         s.source.neutralFrame = d.integer("neutral_frame", -1, lim::kFrameNumber);
+        s.source.neutralFrameLast = d.integer("neutral_frame_last", -1, lim::kFrameNumber);
       }
       if (const core::Json* edits = d.array("map_edits"))
         for (size_t i = 0; i < edits->size(); ++i) {

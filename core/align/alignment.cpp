@@ -34,16 +34,6 @@ Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& M, const std::vector<int>& row
   return out;
 }
 
-// Second over first singular value of the centred points: 0 for collinear points, whose rotation about their
-// line a rigid fit cannot determine.
-double spread(const Eigen::MatrixXd& P) {
-  if (P.rows() < 3) return 0.0;
-  Eigen::MatrixXd centred = P.rowwise() - P.colwise().mean();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
-  const auto s = svd.singularValues();
-  return s[0] > 0 ? s[1] / s[0] : 0.0;
-}
-
 // Rigid fit with one round of outlier rejection: a stable marker that the actor moved (a raised brow) must not
 // drag the head pose. Residuals below `floor` are never outliers, and a rejection that would leave a degenerate
 // (collinear) set is not taken.
@@ -63,7 +53,7 @@ Eigen::Isometry3d robustRigid(const Eigen::MatrixXd& src, const Eigen::MatrixXd&
       if (res[i] <= limit) keep.push_back(i);
     if (keep.size() >= 3 && keep.size() < static_cast<size_t>(res.size())) {
       const Eigen::MatrixXd s = gatherRows(src, keep);
-      if (spread(s) > 0.05) {
+      if (pointSpread(s) > 0.05) {
         T = fitRigid(s, gatherRows(dst, keep));
         res = residuals(T);
       }
@@ -144,16 +134,28 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
   const int nm = take.numMarkers();
   const int nf = take.numFrames();
   Alignment out;
-  if (options.neutralFrame >= 0) {
-    auto it = std::find(take.frameNumbers.begin(), take.frameNumbers.end(), options.neutralFrame);
+  auto frameIndex = [&](int number) {
+    auto it = std::find(take.frameNumbers.begin(), take.frameNumbers.end(), number);
     if (it == take.frameNumbers.end())
-      throw Error(take.source + ": there is no frame " + std::to_string(options.neutralFrame) +
-                  " for --neutral-frame (the take has frames " + std::to_string(take.frameNumbers.front()) + ".." +
+      throw Error(take.source + ": there is no frame " + std::to_string(number) +
+                  " for --neutral-frame(s) (the take has frames " + std::to_string(take.frameNumbers.front()) + ".." +
                   std::to_string(take.frameNumbers.back()) + ")");
-    out.neutralFrameIndex = static_cast<int>(it - take.frameNumbers.begin());
+    return static_cast<int>(it - take.frameNumbers.begin());
+  };
+  if (options.neutralFrame >= 0) out.neutralFrameIndex = frameIndex(options.neutralFrame);
+  int lastNeutral = out.neutralFrameIndex;
+  if (options.neutralFrameLast >= 0) {
+    lastNeutral = frameIndex(options.neutralFrameLast);
+    if (lastNeutral < out.neutralFrameIndex)
+      throw Error(take.source + ": the neutral window " + std::to_string(take.frameNumbers[out.neutralFrameIndex]) +
+                  "-" + std::to_string(options.neutralFrameLast) + " ends before it starts (--neutral-frames A-B)");
   }
+  out.neutralFrameCount = lastNeutral - out.neutralFrameIndex + 1;
   const int f0 = out.neutralFrameIndex;
   const int f0number = take.frameNumbers[f0];
+  // The neutral reference in take space: the frame itself, or the window's median.
+  const Eigen::MatrixXd neutral = neutralReference(take, f0, lastNeutral);
+  auto presentNeutral = [&](int m) { return !std::isnan(neutral(m, 0)); };
 
   // 1. Similarity on the neutral frame.
   std::vector<bool> excluded(nm, false);
@@ -161,12 +163,12 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
     if (m >= 0 && m < nm) excluded[m] = true;
   std::vector<int> present0;
   for (int m = 0; m < nm; ++m)
-    if (take.present(f0, m) && !excluded[m]) present0.push_back(m);
+    if (presentNeutral(m) && !excluded[m]) present0.push_back(m);
   if (present0.size() < 3)
     throw Error(take.source + ": the neutral frame " + std::to_string(f0number) + " has only " +
                 std::to_string(present0.size()) +
                 " markers present; alignment needs at least three (choose another --neutral-frame)");
-  Eigen::MatrixXd src = gatherRows(take.positions[f0], present0);
+  Eigen::MatrixXd src = gatherRows(neutral, present0);
   Eigen::MatrixXd dst(present0.size(), 3);
   for (size_t i = 0; i < present0.size(); ++i)
     dst.row(static_cast<Eigen::Index>(i)) = rig.neutral.row(markerVertices[present0[i]]);
@@ -192,11 +194,27 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
   // Reference positions of each marker in rig space: the aligned neutral frame where present, else the rig vertex.
   Eigen::MatrixXd reference(nm, 3);
   {
-    Eigen::MatrixXd a0 = toRig(take.positions[f0]);
+    Eigen::MatrixXd a0 = toRig(neutral);
     for (int m = 0; m < nm; ++m)
       reference.row(m) =
-          take.present(f0, m) ? Eigen::RowVector3d(a0.row(m)) : Eigen::RowVector3d(rig.neutral.row(markerVertices[m]));
+          presentNeutral(m) ? Eigen::RowVector3d(a0.row(m)) : Eigen::RowVector3d(rig.neutral.row(markerVertices[m]));
   }
+
+  // 3a. What the displacements are measured from.
+  AlignmentOptions resolved = options;
+  if (options.reference == DisplacementReference::Auto) {
+    out.displacementDecision = decideDisplacement(out.neutralRms, out.scale * markerNoiseLevel(take), rig.diagonal(),
+                                                  options.displacementDecision);
+    out.reference =
+        out.displacementDecision.takeNeutral ? DisplacementReference::NeutralFrame : DisplacementReference::RigNeutral;
+  } else {
+    out.reference = options.reference;
+    out.displacementDecision.takeNeutral = options.reference == DisplacementReference::NeutralFrame;
+    out.displacementDecision.reason =
+        std::string("from the ") + (out.displacementDecision.takeNeutral ? "take's" : "rig's") +
+        " neutral, as asked (--displacement " + kDisplacementReferenceNames.str(options.reference) + ")";
+  }
+  resolved.reference = out.reference;
 
   // 2. Stable markers.
   if (!options.stableMarkers.empty()) {
@@ -207,24 +225,8 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
     }
     if (out.stableMarkers.size() < 3) throw Error("--stable needs at least three markers for a rigid fit");
   } else {
-    const Eigen::VectorXd motion = rig.maxDisplacement();
-    std::vector<int> order;
-    for (int m = 0; m < nm; ++m)
-      if (!excluded[m]) order.push_back(m);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return motion[markerVertices[a]] < motion[markerVertices[b]]; });
-    const int candidates = static_cast<int>(order.size());
-    int count = std::max(options.minStable, static_cast<int>(std::lround(options.stableFraction * candidates)));
-    count = std::clamp(count, std::min(3, candidates), candidates);
-    // Grow the set past `count` if the least-moving markers happen to lie on a line (a rigid fit needs spread).
-    auto rigPoints = [&](int n) {
-      Eigen::MatrixXd P(n, 3);
-      for (int k = 0; k < n; ++k) P.row(k) = rig.neutral.row(markerVertices[order[k]]);
-      return P;
-    };
-    while (count < candidates && spread(rigPoints(count)) < 0.1) ++count;
-    out.stableMarkers.assign(order.begin(), order.begin() + count);
-    std::sort(out.stableMarkers.begin(), out.stableMarkers.end());
+    out.stableChoice = chooseStableMarkers(take, rig, markerVertices, excluded, out.scale, options.stable);
+    out.stableMarkers = out.stableChoice.markers;
   }
 
   // 3. Per-frame rigid stabilisation and displacements.
@@ -235,7 +237,7 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
   Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
   // Residuals this small are measurement noise, not a moved marker.
   const double floor = 1e-3 * rig.diagonal();
-  ExpressionCompensation compensation(rig, markerVertices, excluded, reference, options, floor);
+  ExpressionCompensation compensation(rig, markerVertices, excluded, reference, resolved, floor);
   if (compensation.active()) out.compensatedRms.assign(nf, 0.0);
   for (int f = 0; f < nf; ++f) {
     Eigen::MatrixXd A = toRig(take.positions[f]);  // NaN rows stay NaN
@@ -262,7 +264,7 @@ Alignment alignTake(const Take& take, const Rig& rig, const std::vector<int>& ma
     }
     Eigen::MatrixXd D(nm, 3);
     for (int m = 0; m < nm; ++m) {
-      const Eigen::RowVector3d base = options.reference == DisplacementReference::RigNeutral
+      const Eigen::RowVector3d base = out.reference == DisplacementReference::RigNeutral
                                           ? Eigen::RowVector3d(rig.neutral.row(markerVertices[m]))
                                           : Eigen::RowVector3d(reference.row(m));
       D.row(m) = A.row(m) - base;  // NaN propagates for missing samples

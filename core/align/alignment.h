@@ -1,18 +1,23 @@
 #pragma once
 // Bringing a take into rig space (method.md, "Alignment").
 //
-// 1. On the neutral frame, a similarity transform (rotation, translation, uniform scale; Umeyama 1991) takes the
-//    markers onto the rig neutral's marker vertices: this fixes units and placement.
+// 1. On the neutral reference (one frame, or the median of a window of frames: neutral_reference.h), a similarity
+//    transform (rotation, translation, uniform scale; Umeyama 1991) takes the markers onto the rig neutral's marker
+//    vertices: this fixes units and placement.
 // 2. On every frame, a rigid transform (no scale) fitted on the stable markers only removes head motion. Stable
-//    markers are given by name or chosen automatically as the markers that the rig's poses move least.
+//    markers are given by name or chosen automatically (stable_markers.h): the markers that the rig's poses move
+//    least, or the take's own rigid cluster when those move more over the take.
 // 3. Target displacement r_j(f) = x_j(f) - P0(v_j) (method.md), or, for an actor who is not the rig,
-//    x_j(f) - x_j(neutral frame) (displacement transfer relative to the take's own neutral).
+//    x_j(f) - x_j(neutral) (displacement transfer relative to the take's own neutral); by default decided from the
+//    neutral fit's residual against the take's noise (neutral_reference.h).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
+#include "core/align/neutral_reference.h"
+#include "core/align/stable_markers.h"
 #include "core/formats/rig.h"
 #include "core/formats/take.h"
 #include "core/util/enum_names.h"
@@ -20,27 +25,31 @@
 namespace blendmap::core {
 
 enum class DisplacementReference {
+  Auto,          ///< decided from the data (decideDisplacement): the take's neutral unless it sits on the rig's
   RigNeutral,    ///< r = x(f) - P0(v): method.md's definition; right when the take was made on this rig
-  NeutralFrame,  ///< r = x(f) - x(neutral frame): transfers motion, not shape; right for real actors
+  NeutralFrame,  ///< r = x(f) - x(neutral): transfers motion, not shape; right for real actors
 };
 
-/// The names of DisplacementReference (--displacement, presets): what the displacement is relative to.
-inline constexpr EnumNames<DisplacementReference, 2> kDisplacementReferenceNames{
+/// The names of DisplacementReference (--displacement, presets, sessions): what the displacement is relative to.
+inline constexpr EnumNames<DisplacementReference, 3> kDisplacementReferenceNames{
     "displacement reference",
     {{
+        {DisplacementReference::Auto, "auto"},
         {DisplacementReference::RigNeutral, "rig"},
         {DisplacementReference::NeutralFrame, "take"},
     }}};
 
 struct AlignmentOptions {
-  /// Frame number (as in the take file) of the neutral frame; -1 = the take's first frame.
+  /// Frame number (as in the take file) of the neutral frame, or the first of the neutral window; -1 = the take's
+  /// first frame.
   int neutralFrame = -1;
-  /// Stable marker names used to remove head motion; empty = choose automatically.
+  /// Last frame number of the neutral window (its median is the neutral reference); -1 = the window is neutralFrame
+  /// alone.
+  int neutralFrameLast = -1;
+  /// Stable marker names used to remove head motion; empty = choose automatically (`stable`).
   std::vector<std::string> stableMarkers;
-  /// Automatic choice: this fraction of the markers, those the rig's poses move least...
-  double stableFraction = 0.2;
-  /// ...but at least this many (at least 3 are needed for a rigid fit).
-  int minStable = 4;
+  /// The automatic choice of stable markers.
+  StableMarkerOptions stable;
   /// Remove head motion with a per-frame rigid fit (off: only the neutral-frame similarity is applied).
   bool stabilize = true;
   /// Rigid fits drop stable markers whose residual exceeds this multiple of the median residual, then refit.
@@ -55,14 +64,20 @@ struct AlignmentOptions {
   int expressionRounds = 0;
   /// At most this many markers (an even subsample) take part in the compensation's fits (dense takes).
   int expressionMaxMarkers = 400;
-  /// What the target displacement is measured from.
-  DisplacementReference reference = DisplacementReference::RigNeutral;
+  /// What the target displacement is measured from (Auto: decided by `displacementDecision`).
+  DisplacementReference reference = DisplacementReference::Auto;
+  /// How Auto decides.
+  DisplacementDecisionOptions displacementDecision;
   /// Take marker indices that take no part in any fit (held-out markers): they are aligned and measured only.
   std::vector<int> excluded;
 };
 
 struct Alignment {
-  int neutralFrameIndex = 0;                               ///< index into the take's frames
+  int neutralFrameIndex = 0;  ///< index into the take's frames (the window's first)
+  int neutralFrameCount = 1;  ///< frames in the neutral window
+  DisplacementReference reference = DisplacementReference::RigNeutral;  ///< the one used (never Auto)
+  DisplacementDecision displacementDecision;  ///< why (with Auto; else the reason says it was asked for)
+  StableMarkerChoice stableChoice;            ///< how the automatic stable markers were chosen (empty when named)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< similarity: x_rig = scale * R * x + t
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   double scale = 1.0;

@@ -19,23 +19,22 @@ void mirrorUpper(Eigen::MatrixXf& G) {
 }  // namespace
 
 PatchCostModel::PatchCostModel(const Rig& rig, const std::vector<int>& featureVertices, const FeatureGraph& graph,
-                               const CostOptions& options)
+                               const CostOptions& options, double takeSigma2)
     : options_(options), numPoses_(rig.numPoses()), labels_(rig.numPoses()) {
   const int nf = static_cast<int>(featureVertices.size());
   if (graph.numFeatures() != nf) throw Error("internal: the feature graph and the features disagree");
   D_.resize(nf);
-  double sum = 0.0;
   for (int i = 0; i < nf; ++i) {
     Eigen::MatrixXf D(3, numPoses_);
-    for (int p = 0; p < numPoses_; ++p) {
-      D.col(p) = rig.deltas[p].row(featureVertices[i]).transpose().cast<float>();
-      sum += rig.deltas[p].row(featureVertices[i]).squaredNorm();
-    }
+    for (int p = 0; p < numPoses_; ++p) D.col(p) = rig.deltas[p].row(featureVertices[i]).transpose().cast<float>();
     D_[i] = std::move(D);
   }
-  sigma2_ = nf > 0 ? sum / (static_cast<double>(nf) * numPoses_) : 1.0;
-  if (!(sigma2_ > 0.0))
+  rigSigma2_ = nf > 0 ? rigPoseSigma2(rig.deltas, featureVertices) : 1.0;
+  if (!(rigSigma2_ > 0.0))
     throw Error("no pose moves any of the features' vertices; the marker map or the rig is wrong (sigma^2 = 0)");
+  usedScale_ = options.scale;
+  if (options.scale == CostScale::Take && !(takeSigma2 > 0.0 && std::isfinite(takeSigma2))) usedScale_ = CostScale::Rig;
+  sigma2_ = usedScale_ == CostScale::Take ? takeSigma2 : usedScale_ == CostScale::Rig ? rigSigma2_ : 1.0;
   patches_.resize(nf);
   G_.resize(nf);
   diag_.resize(static_cast<size_t>(nf) * numPoses_);
@@ -92,7 +91,7 @@ FrameProjection PatchCostModel::project(const Eigen::MatrixXd& displacement) con
 
 float PatchCostModel::scale(const FrameProjection& frame, int i) const {
   if (frame.present[i] == 0) return 0.0f;
-  return options_.normalise ? static_cast<float>(1.0 / (frame.present[i] * sigma2_)) : 1.0f;
+  return usedScale_ == CostScale::Raw ? 1.0f : static_cast<float>(1.0 / (frame.present[i] * sigma2_));
 }
 
 float PatchCostModel::scaleOrClear(const FrameProjection& frame, int i, float* out) const {

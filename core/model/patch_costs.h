@@ -6,22 +6,25 @@
 // stacks the target displacements r_j. The Gram matrix G_i = [<d_a, d_b>] is constant over frames, so a frame only
 // needs b_i = [<rho_i, d_a>]_a and c_i = |rho_i|^2 (`project`), after which each label's QP is closed form
 // (pose_pair_qp.h). Missing samples drop out of rho, b, c and G (a frame-specific Gram is built for that patch).
-// With normalisation (the default) R_i is divided by |present patch markers| * sigma^2, sigma^2 being the mean
-// over features and poses of |P_p(v_i) - P0(v_i)|^2, so k_s and k_t do not depend on the rig's units.
+// R_i is divided by |present patch markers| * sigma^2 (cost_scale.h): by default sigma^2 is the take's own mean
+// squared motion, so k_s and k_t mean the same on every take; method.md's rig sigma^2 (the mean over features and
+// poses of |P_p(v_i) - P0(v_i)|^2) is CostScale::Rig. Either way k_s and k_t do not depend on the rig's units.
 
 #include <Eigen/Core>
 #include <vector>
 
 #include "core/formats/rig.h"
 #include "core/math/pose_pair_qp.h"
+#include "core/model/cost_scale.h"
 #include "core/model/feature_graph.h"
 #include "core/model/label_set.h"
 
 namespace blendmap::core {
 
 struct CostOptions {
-  /// Divide R_i by |present patch markers| * sigma^2 (method.md's default); off = raw squared rig units.
-  bool normalise = true;
+  /// What sigma^2 is (cost_scale.h): the take's motion (the default), the rig's poses (method.md) or none (Raw:
+  /// costs in squared rig units).
+  CostScale scale = CostScale::Take;
   /// Which weights a pose set may take: the paper's convex combination (Simplex) or Box.
   WeightDomain domain = WeightDomain::Simplex;
 };
@@ -38,16 +41,22 @@ struct FrameProjection {
 class PatchCostModel {
  public:
   /// `featureVertices[i]` is feature i's rig vertex; the frame data passed later has one row per feature.
+  /// `takeSigma2` is takeMotionSigma2() of the take (squared rig units), used with CostScale::Take; 0 (a take with no
+  /// motion, or none given) falls back to the rig's sigma^2, and usedScale() then says Rig.
   PatchCostModel(const Rig& rig, const std::vector<int>& featureVertices, const FeatureGraph& graph,
-                 const CostOptions& options = {});
+                 const CostOptions& options = {}, double takeSigma2 = 0.0);
 
   int numFeatures() const { return static_cast<int>(patches_.size()); }
   int numPoses() const { return numPoses_; }
   const LabelSet& labels() const { return labels_; }
   const CostOptions& options() const { return options_; }
   const std::vector<int>& patch(int i) const { return patches_[i]; }
-  /// sigma^2 of the normalisation, squared rig units.
+  /// sigma^2 of the normalisation in effect, squared rig units (1 with CostScale::Raw).
   double sigma2() const { return sigma2_; }
+  /// method.md's rig sigma^2 at the features, whatever the scale in effect (squared rig units).
+  double rigSigma2() const { return rigSigma2_; }
+  /// The scale in effect: options().scale, or Rig when Take was asked for without a moving take.
+  CostScale usedScale() const { return usedScale_; }
   /// 3 by P pose displacements at feature i's vertex.
   const Eigen::MatrixXf& featureDisplacements(int i) const { return D_[i]; }
   const Eigen::MatrixXf& gram(int i) const { return G_[i]; }
@@ -79,6 +88,8 @@ class PatchCostModel {
   int numPoses_ = 0;
   LabelSet labels_;
   double sigma2_ = 1.0;
+  double rigSigma2_ = 1.0;
+  CostScale usedScale_ = CostScale::Rig;
   std::vector<std::vector<int>> patches_;
   std::vector<Eigen::MatrixXf> D_;  ///< per feature: 3 by P
   std::vector<Eigen::MatrixXf> G_;  ///< per feature: P by P full-patch Gram, exactly symmetric

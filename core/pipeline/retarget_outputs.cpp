@@ -138,6 +138,23 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   timings.set("setup_ms", t.setupMs);
   timings.set("total_ms", t.totalMs);
   j.set("timings", timings);
+  {
+    // k_s and k_t are in units of sigma^2 per patch marker: the absolute values say what a label change costs in
+    // squared rig units, and the rig-equivalent what k method.md's rig normalisation would need for the same solve.
+    const PatchCostModel& c = r.costs();
+    Json costs = Json::object();
+    costs.set("scale", kCostScaleNames.str(c.usedScale()));
+    costs.set("scale_requested", kCostScaleNames.str(r.setup().cost.scale));
+    costs.set("sigma2", c.sigma2());
+    costs.set("rig_sigma2", c.rigSigma2());
+    costs.set("take_sigma2", r.takeSigma2());
+    const double absolute = c.usedScale() == CostScale::Raw ? 1.0 : c.sigma2();
+    costs.set("ks_absolute", s.params.ks * absolute);
+    costs.set("kt_absolute", s.params.kt * absolute);
+    costs.set("ks_rig_equivalent", s.params.ks * absolute / c.rigSigma2());
+    costs.set("kt_rig_equivalent", s.params.kt * absolute / c.rigSigma2());
+    j.set("costs", costs);
+  }
   Json graph = Json::object();
   graph.set("kind", graphKindName(r.setup().graph.kind));
   graph.set("edges", r.graph().edges.size());
@@ -145,11 +162,27 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   const Alignment& a = r.alignment();
   Json align = Json::object();
   align.set("neutral_frame", r.take().frameNumbers[a.neutralFrameIndex]);
+  align.set("neutral_frames", a.neutralFrameCount);
+  align.set("displacement", kDisplacementReferenceNames.str(a.reference));
+  align.set("displacement_requested", kDisplacementReferenceNames.str(r.setup().alignment.reference));
+  align.set("displacement_reason", a.displacementDecision.reason);
+  if (r.setup().alignment.reference == DisplacementReference::Auto) {
+    align.set("noise_level", a.displacementDecision.noiseLevel);
+    align.set("displacement_threshold", a.displacementDecision.threshold);
+  }
   align.set("scale", a.scale);
   align.set("neutral_rms", a.neutralRms);
   Json stable = Json::array();
   for (int mk : a.stableMarkers) stable.push(r.take().markerNames[mk]);
   align.set("stable_markers", stable);
+  if (!a.stableChoice.markers.empty()) {
+    align.set("stable_choice", kStableChoiceNames.str(a.stableChoice.used));
+    align.set("stable_reason", a.stableChoice.reason);
+    align.set("stable_rigidity_rig", a.stableChoice.rigRigidity);
+    align.set("stable_rigidity_take", a.stableChoice.takeRigidity);
+  } else {
+    align.set("stable_choice", "named");
+  }
   align.set("frames_without_stable_fit", a.framesWithoutStableFit);
   align.set("expression_rounds", r.setup().alignment.expressionRounds);
   if (!a.compensatedRms.empty()) {
@@ -211,12 +244,32 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
   out += "  take    " + r.take().source + "  (" + std::to_string(nf) + " frames at " + fmt("%g", r.take().fps) +
          " fps, " + std::to_string(r.numFeatures()) + " features, " + std::to_string(r.graph().edges.size()) +
          " graph edges)\n";
-  out += "  align   scale " + fmt("%.6g", r.alignment().scale) + ", neutral-frame RMS " +
-         fmt("%.4g", r.alignment().neutralRms) + " rig units, " + std::to_string(r.alignment().stableMarkers.size()) +
-         " stable markers\n";
+  {
+    const Alignment& a = r.alignment();
+    const std::string neutral =
+        a.neutralFrameCount > 1
+            ? "neutral frames " + std::to_string(r.take().frameNumbers[a.neutralFrameIndex]) + "-" +
+                  std::to_string(r.take().frameNumbers[a.neutralFrameIndex + a.neutralFrameCount - 1]) + " (median)"
+            : "neutral frame " + std::to_string(r.take().frameNumbers[a.neutralFrameIndex]);
+    out += "  align   scale " + fmt("%.6g", a.scale) + ", " + neutral + ", RMS " + fmt("%.4g", a.neutralRms) +
+           " rig units, " + std::to_string(a.stableMarkers.size()) + " stable markers\n";
+    out += "  displacement " + a.displacementDecision.reason + "\n";
+    if (!a.stableChoice.markers.empty()) out += "  stable  " + a.stableChoice.reason + "\n";
+  }
+  {
+    const PatchCostModel& c = r.costs();
+    const double absolute = c.usedScale() == CostScale::Raw ? 1.0 : c.sigma2();
+    out += "  costs   " + kCostScaleNames.str(c.usedScale()) + " scale, sigma^2 " + fmt("%.4g", c.sigma2()) +
+           " (take " + fmt("%.4g", r.takeSigma2()) + ", rig " + fmt("%.4g", c.rigSigma2()) +
+           ") squared rig units: k_s = " + fmt("%.4g", s.params.ks * absolute) +
+           ", k_t = " + fmt("%.4g", s.params.kt * absolute) + " absolute (" +
+           fmt("%.3g", s.params.ks * absolute / c.rigSigma2()) + ", " +
+           fmt("%.3g", s.params.kt * absolute / c.rigSigma2()) + " in method.md's rig units)\n";
+  }
   out += "  marker RMS          " + fmt("%.5g", m.markerRms) + " rig units\n";
-  if (std::isfinite(m.heldoutMarkerRms))
+  if (std::isfinite(m.heldoutMarkerRms)) {
     out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units\n";
+  }
   if (m.hasTruth()) {
     out += "  dense RMS           " + fmt("%.5g", m.denseRms) + " rig units (do-nothing " +
            fmt("%.5g", m.denseRmsDoNothing) + ", ratio " + fmt("%.3f", m.denseRms / m.denseRmsDoNothing) + ")\n";

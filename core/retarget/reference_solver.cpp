@@ -9,13 +9,14 @@
 namespace blendmap::core {
 
 ReferenceSolver::ReferenceSolver(const Rig& rig, const std::vector<int>& featureVertices, const FeatureGraph& graph,
-                                 const CostOptions& cost)
+                                 const CostOptions& cost, double takeSigma2)
     : rig_(rig), vertices_(featureVertices), cost_(cost), numPoses_(rig.numPoses()) {
   const int nf = static_cast<int>(featureVertices.size());
   double sum = 0.0;
   for (int v : vertices_)
     for (int p = 0; p < numPoses_; ++p) sum += rig.deltas[p].row(v).squaredNorm();
   sigma2_ = nf > 0 ? sum / (static_cast<double>(nf) * numPoses_) : 1.0;
+  if (cost.scale == CostScale::Take && takeSigma2 > 0.0) sigma2_ = takeSigma2;
   for (int a = 0; a < numPoses_; ++a)
     for (int b = a + 1; b < numPoses_; ++b) labels_.push_back({a, b});
   patches_.resize(nf);
@@ -53,7 +54,7 @@ std::vector<double> ReferenceSolver::unary(const Eigen::MatrixXd& displacement) 
       ++present;
     }
     if (present == 0) continue;
-    const double scale = cost_.normalise ? 1.0 / (present * sigma2_) : 1.0;
+    const double scale = cost_.scale == CostScale::Raw ? 1.0 : 1.0 / (present * sigma2_);
     for (size_t l = 0; l < L; ++l) {
       const Label& t = labels_[l];
       out[i * L + l] =

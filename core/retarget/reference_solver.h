@@ -29,9 +29,10 @@ struct ReferenceFrame {
 
 class ReferenceSolver {
  public:
-  /// `featureVertices[i]` is feature i's rig vertex; `graph` the feature graph (patches are i and its neighbours).
+  /// `featureVertices[i]` is feature i's rig vertex; `graph` the feature graph (patches are i and its neighbours);
+  /// `takeSigma2` the take-relative sigma^2 for CostScale::Take (0: the rig's, as PatchCostModel falls back).
   ReferenceSolver(const Rig& rig, const std::vector<int>& featureVertices, const FeatureGraph& graph,
-                  const CostOptions& cost = {});
+                  const CostOptions& cost = {}, double takeSigma2 = 0.0);
 
   /// Solves one frame: `displacement` is F by 3 (NaN rows missing), `previous` the last frame's labels or empty.
   /// Messages persist between calls (warm start) unless `bp.warmStart` is off.

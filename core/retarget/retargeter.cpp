@@ -50,7 +50,8 @@ Retargeter::Retargeter(std::shared_ptr<const Rig> rigPtr, std::shared_ptr<const 
   alignment_ = alignTake(take, rig, markerVertices_, align);
   topology_ = buildMeshTopology(rig);
   graph_ = buildFeatureGraph(rig, topology_, featureVertices_, setup.graph);
-  costs_ = std::make_unique<PatchCostModel>(rig, featureVertices_, graph_, setup.cost);
+  takeSigma2_ = takeMotionSigma2(alignment_.displacement, featureMarkers_, graph_);
+  costs_ = std::make_unique<PatchCostModel>(rig, featureVertices_, graph_, setup.cost, takeSigma2_);
   blender_ = std::make_unique<Blender>(rig, topology_, featureVertices_, setup.blend);
   movingVertices_ = rig.movingVertices();
 }

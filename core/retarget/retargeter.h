@@ -100,6 +100,8 @@ class Retargeter {
   const MeshTopology& topology() const { return topology_; }
   const FeatureGraph& graph() const { return graph_; }
   const PatchCostModel& costs() const { return *costs_; }
+  /// The take-relative sigma^2 of the features (cost_scale.h, squared rig units), whether or not it is in use.
+  double takeSigma2() const { return takeSigma2_; }
   const LabelSet& labels() const { return costs_->labels(); }
   const Blender& blender() const { return *blender_; }
 
@@ -173,6 +175,7 @@ class Retargeter {
   Alignment alignment_;
   MeshTopology topology_;
   FeatureGraph graph_;
+  double takeSigma2_ = 0.0;
   std::unique_ptr<PatchCostModel> costs_;
   std::unique_ptr<Blender> blender_;
   std::vector<int> movingVertices_;  ///< Rig::movingVertices(), for pose curves

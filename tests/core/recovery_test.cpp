@@ -111,6 +111,8 @@ RetargetSetup rigSpaceSetup() {
   // The take is generated in rig space without head motion. Every marker of this rig moves, so the automatic stable
   // markers would not be stable: per-frame stabilisation is tested in alignment_test, not here.
   setup.alignment.stabilize = false;
+  // The margins below are derived with method.md's rig sigma^2 (cost_scale_test covers the take-relative one).
+  setup.cost.scale = CostScale::Rig;
   setup.threads = 1;
   return setup;
 }
@@ -356,7 +358,7 @@ void checkUnaryAgainstDense(const Rig& rig, const std::vector<int>& fv, const Fe
         return c - 2 * (wa * ba + wb * bb) + wa * wa * gaa + 2 * wa * wb * gab + wb * wb * gbb;
       };
       const test::GridMinimum g = test::gridMinimiseQuadratic(region, f, gaa, gab, gbb);
-      const double n = options.normalise ? 1.0 / (present * sigma2) : 1.0;
+      const double n = options.scale != CostScale::Raw ? 1.0 / (present * sigma2) : 1.0;
       const double expected = static_cast<double>(g.refined) * n;
       const double scale = std::pow(std::sqrt(static_cast<double>(c)) + std::sqrt(static_cast<double>(gaa)) +
                                         std::sqrt(static_cast<double>(gbb)),
@@ -397,7 +399,7 @@ TEST(Recovery, PatchCostUnaryMatchesDenseComputation) {
     box.domain = WeightDomain::Box;
     checkUnaryAgainstDense(s.rig, fv, r.graph(), box, disp, name + " box");
     CostOptions raw;
-    raw.normalise = false;
+    raw.scale = CostScale::Raw;
     checkUnaryAgainstDense(s.rig, fv, r.graph(), raw, disp, name + " raw");
   }
 }

@@ -209,7 +209,10 @@ TEST(MapEdit, FilesSessionsAndTheSavedMapPath) {
   s.source.demo = false;
   s.source.rig = rig.string();
   s.source.take = takePath.string();
-  s.source.takeDisplacement = true;
+  s.source.displacement = core::DisplacementReference::NeutralFrame;
+  s.source.stableChoice = core::StableChoice::Take;
+  s.source.costScale = core::CostScale::Rig;
+  s.source.neutralFrameLast = 9;
   s.source.stableMarkers = {"a", "b", "c"};
   s.source.neutralFrame = 4;
   s.source.mapEdits = {{"x", 12}};
