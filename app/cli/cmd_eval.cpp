@@ -50,7 +50,8 @@ int runEval(const std::vector<std::string>& args) {
   add(a,
       TextOption{"variants", "PATH", "variants file (family ; name ; sweep ; options per line)", "the built-in list"},
       variantsPath);
-  add(a, TextOption{"only", "LIST", "comma-separated families to run (e.g. bp,global)", "all"}, only);
+  add(a, TextOption{"only", "LIST", "comma-separated families to run (e.g. \"bp,global,global reg off\")", "all"},
+      only);
   add(a, IntOption{"stride", "N", 1, 1, 1000, "AnimFace: keep every N-th frame"}, stride);
   add(a, IntOption{"holdout", "K", 5, 2, 1000, "AnimFace (and ict_holdout): hide every K-th marker"}, holdout);
   add(a,

@@ -20,6 +20,27 @@ constexpr RealOption kGlobalKt{"global-kt",
                                lim::kGlobalKt.min,
                                lim::kGlobalKt.max,
                                "global solver: temporal weight lambda_t on |w - w_prev|^2 (normalised units)"};
+const ChoiceOption kGlobalReg{"global-reg",
+                              "auto",
+                              {"auto", "off"},
+                              "global solver: L1 and L2 weights chosen by held-out-marker cross-validation on the "
+                              "take (auto) or none (off: plain bounded least squares)"};
+constexpr RealOption kGlobalL1{
+    "global-l1",
+    "X",
+    0.0,
+    lim::kGlobalL1.min,
+    lim::kGlobalL1.max,
+    "global solver: L1 (sparsity) weight by hand, instead of --global-reg (normalised units)",
+    "chosen by --global-reg"};
+constexpr RealOption kGlobalL2{"global-l2",
+                               "Y",
+                               0.0,
+                               lim::kGlobalL2.min,
+                               lim::kGlobalL2.max,
+                               "global solver: L2 weight on |w|^2 (towards the neutral) by hand, instead of "
+                               "--global-reg (normalised units)",
+                               "chosen by --global-reg"};
 constexpr IntOption kSetSize{"set-size",
                              "K",
                              3,
@@ -104,6 +125,9 @@ void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
   add(app, kPreset, v.preset);
   declare(app, v.solve);
   add(app, kGlobalKt, v.globalKt);
+  v.globalRegOption = add(app, kGlobalReg, v.globalReg);
+  v.globalL1Option = add(app, kGlobalL1, v.globalL1);
+  v.globalL2Option = add(app, kGlobalL2, v.globalL2);
   add(app, kSetSize, v.setSize);
   add(app, kSetCandidates, v.setCandidates);
   add(app, kRefit, v.refit);
@@ -134,6 +158,17 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
     throw UsageError(app.get_name() + ": --holdout 1 would hide every marker; use K >= 2 (5 hides every fifth)");
   v.solve.applyTo(job.params);
   job.params.global.temporal = v.globalKt;
+  const bool byHand = v.globalL1Option->count() > 0 || v.globalL2Option->count() > 0;
+  if (byHand && v.globalRegOption->count() > 0)
+    throw UsageError(app.get_name() +
+                     ": --global-l1 / --global-l2 set the global solver's weights by hand; drop "
+                     "--global-reg " +
+                     v.globalReg + " (or drop them to let --global-reg decide)");
+  job.params.global.regularisation = byHand                 ? core::GlobalRegularisation::Manual
+                                     : v.globalReg == "off" ? core::GlobalRegularisation::Off
+                                                            : core::GlobalRegularisation::Auto;
+  job.params.global.l1 = v.globalL1;
+  job.params.global.l2 = v.globalL2;
   job.params.bp.tolerance = v.tolerance;
   job.params.bp.warmStart = !v.coldStart;
   job.params.sets.setSize = v.setSize;

@@ -20,6 +20,11 @@ struct SolveOptionValues {
   std::string preset;
   options::SolveParamOptions solve;
   options::TakeOptions take;
+  std::string globalReg;
+  double globalL1 = 0, globalL2 = 0;
+  CLI::Option* globalRegOption = nullptr;  ///< --global-reg given
+  CLI::Option* globalL1Option = nullptr;   ///< --global-l1 given (the weights are then set by hand)
+  CLI::Option* globalL2Option = nullptr;   ///< --global-l2 given
   double globalKt = 0, tolerance = 0, refitMu = 0, refitSmooth = 0, refitKt = 0, blendRadius = 0;
   long long maxFrames = 0;  ///< --max-frames (core::Limits)
   double maxMemoryGb = 0;   ///< --max-memory, in GB (core::Limits)

@@ -30,7 +30,6 @@ EvalRun runEvalVariant(const std::shared_ptr<const core::Rig>& rigPtr, const Eva
   EvalRun run;
   run.variant = v;
   run.take = t.name;
-  const core::Rig& rig = *rigPtr;
   try {
     core::RetargetJob job = parseVariantOptions(t.baseOptions + " " + v.options);
     core::RetargetSetup setup = job.setup;
@@ -47,8 +46,6 @@ EvalRun runEvalVariant(const std::shared_ptr<const core::Rig>& rigPtr, const Eva
     std::vector<bool> heldOut(t.take->numMarkers(), false);
     for (int m : setup.excludedMarkers) heldOut[m] = true;
     run.frameHeldout.assign(nf, std::nan(""));
-    double nothingSq = 0.0;
-    long nothingN = 0;
     const core::Evaluation ev =
         core::evaluate(r, sol, t.truth.empty() ? nullptr : &t.truth, [&](int f, const Eigen::MatrixXd& mesh) {
           const Eigen::MatrixXd target = r.targetPositions(f);
@@ -57,14 +54,12 @@ EvalRun runEvalVariant(const std::shared_ptr<const core::Rig>& rigPtr, const Eva
           for (int m = 0; m < t.take->numMarkers(); ++m) {
             if (!heldOut[m] || std::isnan(target(m, 0))) continue;
             sq += (mesh.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();
-            nothingSq += (rig.neutral.row(r.markerVertices()[m]) - target.row(m)).squaredNorm();
             ++n;
-            ++nothingN;
           }
           if (n) run.frameHeldout[f] = std::sqrt(sq / n);
         });
     run.metrics = ev.metrics;
-    run.heldoutDoNothing = nothingN ? std::sqrt(nothingSq / nothingN) : std::nan("");
+    run.heldoutDoNothing = ev.metrics.heldoutMarkerRmsDoNothing;
     run.frameFlips = ev.metrics.frameFlips;
     if (inspect) inspect(r, sol);
   } catch (const std::exception& e) {

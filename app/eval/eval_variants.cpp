@@ -41,8 +41,12 @@ std::vector<EvalVariant> defaultVariants() {
   sweep("sets4 per-pose consensus", sets4 + " --blend per-pose --consensus", {0.1});
   sweep("sets4 consensus refit", sets4 + " --consensus" + refit, {0.1});
   sweep("sets4 per-pose consensus refit", sets4 + " --blend per-pose --consensus" + refit, {0.03, 0.1, 0.3});
+  // The global solve as it runs by default (L1 / L2 cross-validated on the take) and plain (before issue 11).
   for (double l : {0.0, 0.003, 0.01, 0.03, 0.1})
     v.push_back({"global lt=" + num(l), "global", "--solver global --global-kt " + num(l), l});
+  for (double l : {0.0, 0.003, 0.01, 0.03, 0.1})
+    v.push_back(
+        {"global reg off lt=" + num(l), "global reg off", "--solver global --global-reg off --global-kt " + num(l), l});
   return v;
 }
 

@@ -39,6 +39,13 @@ void MetricsAccumulator::addFrame(const Eigen::MatrixXd& output, const Eigen::Ma
                                   const Eigen::MatrixXd* truth, FrameMetrics* frameOut) {
   FrameMetrics frame;
   measureMarkers(output, targets, markerVertices, heldOut, frame);
+  if (!heldOut.empty()) {
+    // The neutral measured by the same code as the output, so the two RMS compare like for like.
+    FrameMetrics nothing;
+    measureMarkers(neutral_, targets, markerVertices, heldOut, nothing);
+    heldoutNothingSq_ += nothing.heldoutSq;
+    heldoutNothingN_ += nothing.heldoutCount;
+  }
   if (truth) {
     measureDense(output, *truth, neutral_, moving_, frame);
     addDense(output, *truth, frame);
@@ -74,6 +81,8 @@ void MetricsAccumulator::addDense(const Eigen::MatrixXd& output, const Eigen::Ma
 void MetricsAccumulator::finish(TakeMetrics& out) const {
   out.markerRms = markerN_ ? std::sqrt(markerSq_ / markerN_) : TakeMetrics::kNone;
   out.heldoutMarkerRms = heldoutN_ ? std::sqrt(heldoutSq_ / heldoutN_) : TakeMetrics::kNone;
+  out.heldoutMarkerRmsDoNothing =
+      heldoutNothingN_ ? std::sqrt(heldoutNothingSq_ / heldoutNothingN_) : TakeMetrics::kNone;
   out.frameMarkerRms = frameMarker_;
   if (framesWithTruth_ > 0) {
     out.frameDenseRms = frameDense_;

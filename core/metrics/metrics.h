@@ -2,7 +2,8 @@
 // The metrics every report, table and benchmark uses (method.md, "Metrics"), computed one way only, here.
 //
 //  marker RMS          RMS distance between aligned target markers and the blended mesh at their vertices (features)
-//  held-out marker RMS the same at markers hidden from the solve
+//  held-out marker RMS the same at markers hidden from the solve; also the "do-nothing" held-out RMS of the neutral
+//                      (the RMS of the held-out markers' target displacements), its natural scale
 //  dense RMS           RMS over frames and moving vertices between output and truth (needs truth); also the
 //                      "do-nothing" RMS of the neutral against the truth, the natural scale for it
 //  label flips         fraction of (feature, frame > first) whose label differs from the previous frame's
@@ -29,6 +30,7 @@ struct TakeMetrics {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   double markerRms = kNone;
   double heldoutMarkerRms = kNone;
+  double heldoutMarkerRmsDoNothing = kNone;  ///< the neutral's held-out marker RMS (needs a whole output mesh)
   double labelFlips = kNone;
   double edgeDiscontinuity = kNone;
   double posesPerFrame = kNone;
@@ -91,10 +93,12 @@ class MetricsAccumulator {
 
   /// One frame: `output` the blended mesh (#V by 3); `targets` the aligned target markers (#M by 3, NaN missing) at
   /// `markerVertices`; `heldOut[m]` true for markers hidden from the solve; `truth` the true mesh or nullptr. The
-  /// frame's own metrics (frame_metrics.h) go to `frameOut` if given.
+  /// frame's own metrics (frame_metrics.h) go to `frameOut` if given. The neutral is measured the same way, for the
+  /// do-nothing held-out RMS.
   void addFrame(const Eigen::MatrixXd& output, const Eigen::MatrixXd& targets, const std::vector<int>& markerVertices,
                 const std::vector<bool>& heldOut, const Eigen::MatrixXd* truth, FrameMetrics* frameOut = nullptr);
-  /// Same, when only the marker vertices of the output were computed (`outputAtMarkers` is #M by 3).
+  /// Same, when only the marker vertices of the output were computed (`outputAtMarkers` is #M by 3); such frames do
+  /// not count towards the do-nothing held-out RMS.
   void addMarkerFrame(const Eigen::MatrixXd& outputAtMarkers, const Eigen::MatrixXd& targets,
                       const std::vector<bool>& heldOut);
   /// Fills the geometric fields of `out`.
@@ -105,8 +109,8 @@ class MetricsAccumulator {
   void addDense(const Eigen::MatrixXd& output, const Eigen::MatrixXd& truth, const FrameMetrics& frame);
   const Eigen::MatrixXd& neutral_;
   std::vector<int> moving_;
-  double markerSq_ = 0, heldoutSq_ = 0;
-  long markerN_ = 0, heldoutN_ = 0;
+  double markerSq_ = 0, heldoutSq_ = 0, heldoutNothingSq_ = 0;
+  long markerN_ = 0, heldoutN_ = 0, heldoutNothingN_ = 0;
   double denseSq_ = 0, nothingSq_ = 0;
   long denseN_ = 0;
   double jitterOut_ = 0, jitterTruth_ = 0;

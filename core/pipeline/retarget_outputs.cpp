@@ -98,6 +98,57 @@ std::string curvesCsvText(const Retargeter& r, const Eigen::MatrixXd& curves) {
   return curvesCsvText(r.rig().poseNames, r.take().frameNumbers, curves);
 }
 
+namespace {
+Json numbers(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push(num(x));
+  return a;
+}
+
+// The global solve's cross-validation: its choice, its errors and the whole grid.
+Json crossValidationJson(const GlobalRegularisationResult& cv) {
+  Json j = Json::object();
+  j.set("ran", cv.crossValidated);
+  if (!cv.crossValidated) {
+    j.set("reason", cv.reason);
+    return j;
+  }
+  j.set("folds", cv.folds);
+  j.set("frames", cv.frames);
+  j.set("rms", num(cv.cvRms));
+  j.set("rms_off", num(cv.cvRmsOff));
+  j.set("rms_do_nothing", num(cv.cvRmsDoNothing));
+  j.set("l1_scale", cv.l1Scale);
+  j.set("l2_scale", cv.l2Scale);
+  j.set("l1_grid", numbers(cv.l1Grid));
+  j.set("l2_grid", numbers(cv.l2Grid));
+  Json grid = Json::array();  // rows: l1; columns: l2
+  for (Eigen::Index a = 0; a < cv.cvRmsGrid.rows(); ++a) {
+    Json row = Json::array();
+    for (Eigen::Index b = 0; b < cv.cvRmsGrid.cols(); ++b) row.push(num(cv.cvRmsGrid(a, b)));
+    grid.push(row);
+  }
+  j.set("rms_grid", grid);
+  j.set("ms", cv.ms);
+  return j;
+}
+
+// One line on the global solve's regularisation for the summary.
+std::string regularisationLine(const TakeSolution& s) {
+  const GlobalSolveOptions& g = s.params.global;
+  std::string out = "  regularisation      " + kGlobalRegularisationNames.str(g.regularisation);
+  if (g.regularisation == GlobalRegularisation::Off) return out + " (plain bounded least squares)\n";
+  out += ": l1 = " + fmt("%.4g", g.l1) + ", l2 = " + fmt("%.4g", g.l2);
+  if (const GlobalRegularisationResult* cv = s.globalRegularisation.get()) {
+    if (!cv->crossValidated) return out + " (no cross-validation: " + cv->reason + ")\n";
+    out += " (CV held-out RMS " + fmt("%.5g", cv->cvRms) + "; unregularised " + fmt("%.5g", cv->cvRmsOff) +
+           ", do-nothing " + fmt("%.5g", cv->cvRmsDoNothing) + "; " + std::to_string(cv->folds) + " folds x " +
+           std::to_string(cv->frames) + " frames, " + fmt("%.0f", cv->ms) + " ms)";
+  }
+  return out + "\n";
+}
+}  // namespace
+
 Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev, const ReportTimings& t) {
   const TakeMetrics& m = ev.metrics;
   const int nf = r.numFrames();
@@ -123,6 +174,8 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   metrics.set("active_pose_weight", kActivePoseWeight);
   metrics.set("curve_fit_rms", num(ev.curveFitRms));
   if (std::isfinite(m.heldoutMarkerRms)) metrics.set("heldout_marker_rms", m.heldoutMarkerRms);
+  if (std::isfinite(m.heldoutMarkerRmsDoNothing))
+    metrics.set("heldout_marker_rms_do_nothing", m.heldoutMarkerRmsDoNothing);
   if (m.hasTruth()) {
     metrics.set("dense_rms", num(m.denseRms));
     metrics.set("dense_rms_do_nothing", num(m.denseRmsDoNothing));
@@ -206,6 +259,11 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   if (s.params.solver == SolverKind::Global) {
     Json g = Json::object();
     g.set("temporal", s.params.global.temporal);
+    g.set("regularisation", kGlobalRegularisationNames.str(s.params.global.regularisation));
+    const bool off = s.params.global.regularisation == GlobalRegularisation::Off;
+    g.set("l1", off ? 0.0 : s.params.global.l1);
+    g.set("l2", off ? 0.0 : s.params.global.l2);
+    if (s.globalRegularisation) g.set("cross_validation", crossValidationJson(*s.globalRegularisation));
     g.set("lower", s.params.global.lower);
     g.set("upper", s.params.global.upper);
     g.set("mean_iterations", meanSweeps);  // the solvers' per-frame iteration count (QP iterations for global)
@@ -267,8 +325,13 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
            fmt("%.3g", s.params.kt * absolute / c.rigSigma2()) + " in method.md's rig units)\n";
   }
   out += "  marker RMS          " + fmt("%.5g", m.markerRms) + " rig units\n";
+  if (s.params.solver == SolverKind::Global) out += regularisationLine(s);
   if (std::isfinite(m.heldoutMarkerRms)) {
-    out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units\n";
+    out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units";
+    if (std::isfinite(m.heldoutMarkerRmsDoNothing) && m.heldoutMarkerRmsDoNothing > 0)
+      out += " (do-nothing " + fmt("%.5g", m.heldoutMarkerRmsDoNothing) + ", ratio " +
+             fmt("%.3f", m.heldoutMarkerRms / m.heldoutMarkerRmsDoNothing) + ")";
+    out += "\n";
   }
   if (m.hasTruth()) {
     out += "  dense RMS           " + fmt("%.5g", m.denseRms) + " rig units (do-nothing " +

@@ -58,7 +58,7 @@ struct BpFrame {
 struct GlobalFrame {
   Eigen::VectorXd weights;  ///< P pose weights; the mesh is Rig::evaluate of them
   FeatureWeights pairs;     ///< display form: each feature's two most contributing poses and their global weights
-  EnergyTerms energy;       ///< unary: the data term; temporal: the lambda_t term; spatial 0
+  EnergyTerms energy;       ///< unary: the data term plus the L1 / L2 terms; temporal: the lambda_t term; spatial 0
   BoundedQpStats qp;        ///< active-set iterations and convergence
 };
 

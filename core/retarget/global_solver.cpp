@@ -13,7 +13,7 @@ GlobalSolver::GlobalSolver(const Rig& rig, const std::vector<int>& featureVertic
 
 BoundedQpStats GlobalSolver::solveFrame(const Eigen::MatrixXd& displacement, const Eigen::VectorXd* previous,
                                         const GlobalSolveOptions& options, Eigen::VectorXd& w, double* dataCost,
-                                        double* temporalCost) const {
+                                        double* temporalCost, double* regularisationCost) const {
   if (!(options.lower <= options.upper)) throw Error("the global solver's weight bounds must satisfy lower <= upper");
   if (!(options.temporal >= 0.0) || !std::isfinite(options.temporal))
     throw Error("the global solver's temporal weight must be finite and non-negative");
@@ -23,9 +23,14 @@ BoundedQpStats GlobalSolver::solveFrame(const Eigen::MatrixXd& displacement, con
   fit.upper = options.upper;
   fit.temporal = options.temporal;
   fit.sigma2 = sigma2_;
+  if (options.regularisation != GlobalRegularisation::Off) {
+    fit.l1 = options.l1;
+    fit.l2 = options.l2;
+  }
   const PoseWeightFitResult r = fit_.fit(displacement, previous, fit, w);
   if (dataCost) *dataCost = r.dataCost;
   if (temporalCost) *temporalCost = r.temporalCost;
+  if (regularisationCost) *regularisationCost = r.regularisationCost;
   return r.stats;
 }
 

@@ -76,6 +76,33 @@ const BlendRefit& Retargeter::blendRefit() const {
   });
 }
 
+std::shared_ptr<const GlobalRegularisationResult> Retargeter::globalRegularisation(const GlobalSolveOptions& options,
+                                                                                   SolveVisitor* visitor) const {
+  std::lock_guard<std::mutex> lock(regularisationMutex_);
+  for (const CachedRegularisation& c : regularisations_)
+    if (c.temporal == options.temporal && c.lower == options.lower && c.upper == options.upper) return c.result;
+  GlobalRegularisationOptions cv = setup_.globalRegularisation;
+  cv.threads = setup_.threads;
+  auto result = std::make_shared<const GlobalRegularisationResult>(crossValidateGlobalRegularisation(
+      *rig_, featureVertices_, costs_->sigma2(), numFrames(), [&](int f) { return featureDisplacements(f); }, options,
+      cv, visitor));
+  regularisations_.push_back({options.temporal, options.lower, options.upper, result});
+  return result;
+}
+
+GlobalSolveOptions Retargeter::resolveGlobalOptions(const GlobalSolveOptions& options, SolveVisitor* visitor) const {
+  GlobalSolveOptions out = options;
+  if (options.regularisation == GlobalRegularisation::Off) {
+    out.l1 = out.l2 = 0.0;
+  } else if (options.regularisation == GlobalRegularisation::Auto) {
+    const auto cv = globalRegularisation(options, visitor);
+    out.l1 = cv->l1;
+    out.l2 = cv->l2;
+    out.regularisation = GlobalRegularisation::Manual;
+  }
+  return out;
+}
+
 bool Retargeter::solverStateBuilt(SolverKind kind) const {
   switch (kind) {
     case SolverKind::Global:
@@ -184,6 +211,11 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
   if (previous && !previous->solved()) previous = nullptr;
   switch (params.solver) {
     case SolverKind::Global:
+      if (params.global.regularisation == GlobalRegularisation::Auto) {
+        SolveParams resolved = params;
+        resolved.global = resolveGlobalOptions(params.global, visitor);
+        return solveGlobalFrame(frame, previous, resolved);
+      }
       return solveGlobalFrame(frame, previous, params);
     case SolverKind::PoseSets:
       return solvePoseSetFrame(frame, previous, params, visitor);
@@ -237,6 +269,14 @@ void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisito
   out.frames.assign(numFrames(), FrameSolution{});
   out.unaryMs = 0.0;
   out.solveMs = 0.0;
+  out.globalRegularisation.reset();
+  SolveParams run = params;  // what each frame is solved with (the global solve's regularisation resolved once)
+  if (params.solver == SolverKind::Global && params.global.regularisation == GlobalRegularisation::Auto) {
+    out.globalRegularisation = globalRegularisation(params.global, visitor);
+    run.global = resolveGlobalOptions(params.global, visitor);
+    out.params.global.l1 = run.global.l1;
+    out.params.global.l2 = run.global.l2;
+  }
   // The warm-start messages of this pass; only BP has any (335 MB on the dense graph, so not for other kinds).
   std::unique_ptr<BpSolver> bp = params.solver == SolverKind::Bp ? makeBpSolver(params.bp) : nullptr;
   for (int f = 0; f < numFrames(); ++f) {
@@ -246,7 +286,7 @@ void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisito
       out.unaryMs += unaryMsTotal() - unaryBefore;
     }
     auto t0 = Clock::now();
-    out.frames[f] = solveFrame(f, f > 0 ? &out.frames[f - 1] : nullptr, params, bp.get(), visitor);
+    out.frames[f] = solveFrame(f, f > 0 ? &out.frames[f - 1] : nullptr, run, bp.get(), visitor);
     out.solveMs += msSince(t0);
     if (visitor && !visitor->frame(f, f + 1, numFrames())) throw Cancelled();
   }
@@ -330,9 +370,9 @@ FrameSolution Retargeter::solveGlobalFrame(int frame, const FrameSolution* previ
   const Eigen::VectorXd* prev = before ? &before->weights : nullptr;
   Eigen::VectorXd w;
   if (prev) w = *prev;
-  double data = 0.0, temporal = 0.0;
-  out.qp = globalSolver().solveFrame(featureDisplacements(frame), prev, params.global, w, &data, &temporal);
-  out.energy.unary = data;
+  double data = 0.0, temporal = 0.0, prior = 0.0;
+  out.qp = globalSolver().solveFrame(featureDisplacements(frame), prev, params.global, w, &data, &temporal, &prior);
+  out.energy.unary = data + prior;  // the per-frame terms: data and the L1 / L2 prior
   out.energy.temporal = temporal;
   // Each feature's two most contributing poses, for displays that show pose pairs.
   const Rig& rig = *rig_;

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@
 #include "core/model/patch_costs.h"
 #include "core/retarget/blend_refit.h"
 #include "core/retarget/frame_solution.h"
+#include "core/retarget/global_regularisation.h"
 #include "core/retarget/global_solver.h"
 #include "core/retarget/pose_set_solver.h"
 #include "core/retarget/unary_cache.h"
@@ -50,6 +52,8 @@ struct RetargetSetup {
   /// a frame larger than the cap is not cached (only the last such frame is kept, so a solve does not compute it
   /// twice).
   size_t unaryCacheBytes = size_t(2) << 30;
+  /// How GlobalRegularisation::Auto cross-validates l1 and l2 (folds, frames, grid; its threads are `threads`).
+  GlobalRegularisationOptions globalRegularisation;
   /// Threads for `precompute` (over frames) and for one frame's unary costs on large feature sets (0 = hardware
   /// concurrency).
   int threads = 0;
@@ -61,7 +65,7 @@ struct SolveParams {
   double ks = 0.1;            ///< spatial smoothness weight k_s (normalised cost units)
   double kt = 0.1;            ///< temporal smoothness weight k_t
   BpOptions bp;               ///< sweeps, tolerance, damping, warm start
-  GlobalSolveOptions global;  ///< SolverKind::Global: temporal weight, bounds, active-pose threshold
+  GlobalSolveOptions global;  ///< SolverKind::Global: temporal weight, regularisation, bounds, active-pose threshold
   PoseSetOptions sets;        ///< SolverKind::PoseSets: set size, candidates, weight domain
   BlendRefitOptions refit;    ///< any local solver: re-solve the chosen sets' weights so the blend fits (off)
 };
@@ -71,6 +75,9 @@ struct TakeSolution {
   std::vector<FrameSolution> frames;
   double unaryMs = 0.0;  ///< time spent computing unaries during this solve (cache misses), milliseconds
   double solveMs = 0.0;  ///< time spent in the solver (BP or argmin, plus weights), milliseconds
+  /// SolverKind::Global with GlobalRegularisation::Auto: the cross-validation that chose params.global.l1 and l2
+  /// (which solve() fills in); null otherwise. Its time is not in solveMs.
+  std::shared_ptr<const GlobalRegularisationResult> globalRegularisation;
   int numSolved() const;
 };
 
@@ -128,11 +135,13 @@ class Retargeter {
   /// A BP solver over this Retargeter's graph (its messages are the warm-start state).
   std::unique_ptr<BpSolver> makeBpSolver(const BpOptions& options) const;
   /// Solves one frame given the previous frame's solution (null or unsolved for none), with `bp` holding warm
-  /// messages for SolverKind::Bp (null: a cold solver for this call).
+  /// messages for SolverKind::Bp (null: a cold solver for this call). The global solve under
+  /// GlobalRegularisation::Auto uses globalRegularisation()'s choice (cross-validated on first use).
   FrameSolution solveFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
                            SolveVisitor* visitor = nullptr);
   /// Solves the whole take causally, frame by frame. `out.frames[f]` is complete before visitor->frame(f) is
-  /// called, so a caller may read finished frames from its visitor. Throws Cancelled if the visitor says stop.
+  /// called, so a caller may read finished frames from its visitor. Throws Cancelled if the visitor says stop
+  /// (also during the global solve's cross-validation, which asks visitor->sweep(-1, ...)).
   void solve(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor = nullptr);
   TakeSolution solve(const SolveParams& params, SolveVisitor* visitor = nullptr);
 
@@ -153,6 +162,13 @@ class Retargeter {
   /// Whether the state only `kind` needs has been built yet (Global: the global solver; PoseSets: the pose-set
   /// solver). Independent and BP need none beyond what every kind shares.
   bool solverStateBuilt(SolverKind kind) const;
+  /// The cross-validated l1 and l2 for the global solve with `options`' temporal term and bounds (its mode, l1 and
+  /// l2 are ignored), over this Retargeter's features and setup.globalRegularisation: computed on first use for
+  /// each distinct temporal term and bounds and cached (thread-safe; a cancelled run stores nothing).
+  std::shared_ptr<const GlobalRegularisationResult> globalRegularisation(const GlobalSolveOptions& options,
+                                                                         SolveVisitor* visitor = nullptr) const;
+  /// `options` with l1 and l2 as the solve uses them: Auto's cross-validated choice (mode becomes Manual), Off's 0.
+  GlobalSolveOptions resolveGlobalOptions(const GlobalSolveOptions& options, SolveVisitor* visitor = nullptr) const;
 
  private:
   /// The pose pairs' weights fitted to the frame's costs (held from `previous` where the patch saw nothing).
@@ -184,6 +200,12 @@ class Retargeter {
   Lazy<PoseSetSolver> poseSets_;
   Lazy<PoseSetBlender> setBlender_;
   Lazy<BlendRefit> refit_;
+  struct CachedRegularisation {
+    double temporal, lower, upper;
+    std::shared_ptr<const GlobalRegularisationResult> result;
+  };
+  mutable std::mutex regularisationMutex_;  ///< guards regularisations_ (held while one is computed)
+  mutable std::vector<CachedRegularisation> regularisations_;
 };
 
 }  // namespace blendmap::core

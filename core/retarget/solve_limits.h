@@ -35,6 +35,8 @@ inline constexpr ValueRange kMaxSweeps{1, 10000};    ///< BpOptions::maxSweeps (
 inline constexpr ValueRange kTolerance{0.0, 1e6};    ///< BpOptions::tolerance
 inline constexpr ValueRange kDamping{0.0, 0.999};    ///< BpOptions::damping: 1 would never update a message
 inline constexpr ValueRange kGlobalKt{0.0, 1e6};     ///< GlobalSolveOptions::temporal
+inline constexpr ValueRange kGlobalL1{0.0, 1e6};     ///< GlobalSolveOptions::l1 (normalised units)
+inline constexpr ValueRange kGlobalL2{0.0, 1e6};     ///< GlobalSolveOptions::l2 (normalised units)
 inline constexpr ValueRange kSetSize{2, 6};          ///< PoseSetOptions::setSize (an integer)
 inline constexpr ValueRange kSetCandidates{2, 64};   ///< PoseSetOptions::candidatePoses (an integer)
 inline constexpr ValueRange kRefitWeight{0.0, 1e6};  ///< BlendRefitOptions regularisation, smoothness, temporal

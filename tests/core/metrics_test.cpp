@@ -146,6 +146,8 @@ TEST(Metrics, DenseRmsJitterAndMarkersByHand) {
   // Marker RMS: marker 0 (9 per frame, 4 frames) and marker 2 (1 per frame, 3 frames); held out: 16 per frame.
   EXPECT_DOUBLE_EQ(m.markerRms, std::sqrt((4 * 9.0 + 3 * 1.0) / 7.0));
   EXPECT_DOUBLE_EQ(m.heldoutMarkerRms, 4.0);
+  // Do nothing at the held-out marker: its target (-50, 4, 0) against the neutral's vertex 1, (1, 0, 0).
+  EXPECT_DOUBLE_EQ(m.heldoutMarkerRmsDoNothing, std::sqrt(51.0 * 51.0 + 16.0));
   ASSERT_EQ(m.frameMarkerRms.size(), 4u);
   EXPECT_DOUBLE_EQ(m.frameMarkerRms[0], std::sqrt(5.0));
   EXPECT_DOUBLE_EQ(m.frameMarkerRms[1], 3.0);
@@ -162,6 +164,7 @@ TEST(Metrics, MarkerOnlyFramesAndNoTruth) {
   acc.finish(m);
   EXPECT_DOUBLE_EQ(m.markerRms, std::sqrt(4.0 / 2.0));
   EXPECT_TRUE(std::isnan(m.heldoutMarkerRms));
+  EXPECT_TRUE(std::isnan(m.heldoutMarkerRmsDoNothing));
   EXPECT_FALSE(m.hasTruth());
   EXPECT_TRUE(std::isnan(m.denseRms));
   EXPECT_TRUE(std::isnan(m.jitterRatio));

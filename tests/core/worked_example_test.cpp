@@ -73,9 +73,11 @@ TEST_P(WorkedExample, OutputsMatchThoseBeforeTheLayeredArchitecture) {
   const std::string solver = GetParam();
   const Json& ref = *reference->find("solvers")->find(solver);
   const std::string out = dir->str("out-" + solver);
+  // The reference predates the global solve's regularisation: `off` is that solve, unchanged.
+  const std::string extra = solver == "global" ? " --global-reg off" : "";
   auto r = runCli("retarget --rig '" + data + "/ict-facekit' --take '" + dir->str("take/markers.csv") + "' --map '" +
                   dir->str("take/map.csv") + "' --truth '" + dir->str("take/truth.pc2") + "' --solver " + solver +
-                  " --out '" + out + "' --quiet");
+                  extra + " --out '" + out + "' --quiet");
   ASSERT_EQ(r.exitCode, 0) << r.output;
 
   // Labels: byte-identical.
