@@ -58,7 +58,7 @@ std::vector<std::pair<int, int>> regularisationFrameRuns(int numFrames, bool tem
   for (int c = 0; c < count; ++c) {
     // Centred in each of `count` equal spans of the take.
     const double centre = (c + 0.5) * numFrames / count;
-    const int first = std::clamp(static_cast<int>(std::floor(centre - 0.5 * length)), 0, numFrames - length);
+    const int first = std::clamp(static_cast<int>(std::floor(centre - 0.5 * length + 0.5)), 0, numFrames - length);
     if (!runs.empty() && first < runs.back().first + runs.back().second) continue;  // never overlap
     runs.push_back({first, length});
   }

@@ -15,6 +15,7 @@
 #include "core/math/pose_pair_qp.h"
 #include "core/model/feature_graph.h"
 #include "core/retarget/frame_solution.h"
+#include "core/retarget/global_solver.h"
 #include "support/test_support.h"
 
 namespace blendmap::core {
@@ -48,6 +49,9 @@ TEST(EnumNames, CoreTablesRoundTrip) {
   expectRoundTrip(kSolverKindNames, {SolverKind::Bp, SolverKind::Independent, SolverKind::Global, SolverKind::PoseSets},
                   {"bp", "independent", "global", "sets"});
   EXPECT_EQ(test::errorOf([] { parseSolverKind("BP"); }), "unknown solver 'BP' (use bp, independent, global or sets)");
+  expectRoundTrip(kGlobalRegularisationNames,
+                  {GlobalRegularisation::Auto, GlobalRegularisation::Off, GlobalRegularisation::Manual},
+                  {"auto", "off", "manual"});
   expectRoundTrip(kRigUnitNames, {RigUnit::Centimetre, RigUnit::Millimetre, RigUnit::Metre}, {"cm", "mm", "m"});
 }
 
