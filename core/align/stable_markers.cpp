@@ -28,17 +28,22 @@ std::vector<int> sampledFrames(const Take& take, int maxFrames) {
 }
 
 // Standard deviation of |x_a - x_b| over the frames where both are present (0 with fewer than two such frames).
+// Two passes, not sum of squares minus squared mean: distances of tens of units that vary by 1e-6 would cancel.
 double pairDeviation(const Take& take, const std::vector<int>& frames, int a, int b) {
-  double sum = 0.0, sum2 = 0.0;
+  double sum = 0.0;
   int n = 0;
-  for (int f : frames) {
-    if (!take.present(f, a) || !take.present(f, b)) continue;
-    const double d = (take.positions[f].row(a) - take.positions[f].row(b)).norm();
-    sum += d, sum2 += d * d, ++n;
-  }
+  for (int f : frames)
+    if (take.present(f, a) && take.present(f, b))
+      sum += (take.positions[f].row(a) - take.positions[f].row(b)).norm(), ++n;
   if (n < 2) return 0.0;
   const double mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  double var = 0.0;
+  for (int f : frames)
+    if (take.present(f, a) && take.present(f, b)) {
+      const double d = (take.positions[f].row(a) - take.positions[f].row(b)).norm() - mean;
+      var += d * d;
+    }
+  return std::sqrt(var / n);
 }
 
 double rigidityOf(const Eigen::MatrixXd& S, const std::vector<int>& local) {
@@ -149,10 +154,29 @@ StableMarkerChoice chooseStableMarkers(const Take& take, const Rig& rig, const s
       P.row(static_cast<Eigen::Index>(k)) = rig.neutral.row(markerVertices[candidates[c[k]]]);
     return pointSpread(P);
   };
+  // Grow one cluster from the marker most rigid with the face at large: each step adds the admissible marker whose
+  // distances to the cluster's members vary least (RMS), so the set is rigid within itself, not only a set of
+  // markers that each move little (which may move in different directions).
   std::vector<int> best;
-  for (const auto& [value, i] : score) {
-    if (static_cast<int>(best.size()) >= count && spreadOf(best) >= 0.1) break;
-    best.push_back(i);
+  std::vector<char> admissible(nc, 0), taken(nc, 0);
+  for (const auto& entry : score) admissible[entry.second] = 1;
+  if (!score.empty()) best.push_back(score.front().second), taken[score.front().second] = 1;
+  std::vector<double> sumSq(nc, 0.0);  // per marker: sum of squared deviations to the cluster's members
+  std::vector<int> seen(nc, 0);        // ... over members seen together with it often enough
+  while (!best.empty() && !(static_cast<int>(best.size()) >= count && spreadOf(best) >= 0.1)) {
+    const int last = best.back();
+    int next = -1;
+    double nextScore = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < nc; ++i) {
+      if (!admissible[i] || taken[i]) continue;
+      if (both(i, last) >= minBoth) sumSq[i] += S(i, last) * S(i, last), ++seen[i];
+      if (seen[i] == 0) continue;
+      const double rms = std::sqrt(sumSq[i] / seen[i]);
+      if (rms < nextScore) nextScore = rms, next = i;
+    }
+    if (next < 0) break;
+    best.push_back(next);
+    taken[next] = 1;
   }
   if (static_cast<int>(best.size()) < 3 || spreadOf(best) < 0.1) {
     out.reason = "the markers the rig's poses move least (no rigid set with spread was found in the take)";

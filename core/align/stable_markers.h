@@ -6,7 +6,10 @@
 //    on the rig; on an actor who is not the rig it can pick markers the actor moves (a raised brow).
 //  - Take: the markers whose mutual distances vary least over the take: the cluster that moves rigidly with the
 //    skull (forehead on a jaw take, the nose on a brow take). Distances do not change under head motion, so no
-//    stabilisation is needed to measure them.
+//    stabilisation is needed to measure them. The cluster is grown from the marker whose distances to the others
+//    vary least (median), adding each time the marker whose distances to the cluster's members vary least (RMS),
+//    among the half of the markers the rig's poses move least (a part the take happens not to move, like the lower
+//    face on a brow take, is no reference for the frames where it does).
 // StableChoice::Auto measures both sets by the same yardstick, the RMS over their pairs of the standard deviation of
 // the pair's distance over the take (rigidity, rig units), and keeps the take's set when the rig's moves clearly more.
 

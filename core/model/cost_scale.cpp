@@ -40,6 +40,13 @@ double takeMotionSigma2(const std::vector<Eigen::MatrixXd>& displacement, const 
   return std::isfinite(s) && s > 0.0 ? s : 0.0;
 }
 
+EffectiveScale effectiveScale(CostScale requested, double takeSigma2, double rigSigma2, double takeFloor) {
+  if (requested == CostScale::Raw) return {1.0, CostScale::Raw};
+  if (requested == CostScale::Take && takeSigma2 > 0.0 && std::isfinite(takeSigma2))
+    return {std::max(takeSigma2, takeFloor * rigSigma2), CostScale::Take};
+  return {rigSigma2, CostScale::Rig};
+}
+
 double rigPoseSigma2(const std::vector<Eigen::MatrixXd>& deltas, const std::vector<int>& vertices) {
   double sum = 0.0;
   for (int v : vertices)

@@ -47,6 +47,16 @@ struct TakeMotionOptions {
 double takeMotionSigma2(const std::vector<Eigen::MatrixXd>& displacement, const std::vector<int>& featureMarkers,
                         const FeatureGraph& graph, const TakeMotionOptions& options = {});
 
+/// The sigma^2 a cost model uses (squared rig units) and which scale that is: Take gives max(takeSigma2,
+/// takeFloor * rigSigma2), so a take that barely moves (its motion mostly noise) does not shrink every k towards
+/// nothing, and falls back to Rig when the take does not move at all (takeSigma2 <= 0 or not finite); Rig gives
+/// rigSigma2; Raw gives 1.
+struct EffectiveScale {
+  double sigma2 = 1.0;
+  CostScale used = CostScale::Rig;
+};
+EffectiveScale effectiveScale(CostScale requested, double takeSigma2, double rigSigma2, double takeFloor);
+
 /// method.md's rig sigma^2 (squared rig units) at the given vertices: the mean over them and over the poses of
 /// |delta_p(v)|^2. `deltas[p]` is #V by 3.
 double rigPoseSigma2(const std::vector<Eigen::MatrixXd>& deltas, const std::vector<int>& vertices);

@@ -32,9 +32,9 @@ PatchCostModel::PatchCostModel(const Rig& rig, const std::vector<int>& featureVe
   rigSigma2_ = nf > 0 ? rigPoseSigma2(rig.deltas, featureVertices) : 1.0;
   if (!(rigSigma2_ > 0.0))
     throw Error("no pose moves any of the features' vertices; the marker map or the rig is wrong (sigma^2 = 0)");
-  usedScale_ = options.scale;
-  if (options.scale == CostScale::Take && !(takeSigma2 > 0.0 && std::isfinite(takeSigma2))) usedScale_ = CostScale::Rig;
-  sigma2_ = usedScale_ == CostScale::Take ? takeSigma2 : usedScale_ == CostScale::Rig ? rigSigma2_ : 1.0;
+  const EffectiveScale scale = effectiveScale(options.scale, takeSigma2, rigSigma2_, options.takeFloor);
+  usedScale_ = scale.used;
+  sigma2_ = scale.sigma2;
   patches_.resize(nf);
   G_.resize(nf);
   diag_.resize(static_cast<size_t>(nf) * numPoses_);

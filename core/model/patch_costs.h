@@ -25,6 +25,9 @@ struct CostOptions {
   /// What sigma^2 is (cost_scale.h): the take's motion (the default), the rig's poses (method.md) or none (Raw:
   /// costs in squared rig units).
   CostScale scale = CostScale::Take;
+  /// With CostScale::Take, sigma^2 is at least this fraction of the rig's (cost_scale.h, effectiveScale). The takes
+  /// we measured sit at 0.08 (the embedded default) to 0.31 (the ICT worked example) of the rig's.
+  double takeFloor = 0.01;
   /// Which weights a pose set may take: the paper's convex combination (Simplex) or Box.
   WeightDomain domain = WeightDomain::Simplex;
 };

@@ -16,7 +16,7 @@ ReferenceSolver::ReferenceSolver(const Rig& rig, const std::vector<int>& feature
   for (int v : vertices_)
     for (int p = 0; p < numPoses_; ++p) sum += rig.deltas[p].row(v).squaredNorm();
   sigma2_ = nf > 0 ? sum / (static_cast<double>(nf) * numPoses_) : 1.0;
-  if (cost.scale == CostScale::Take && takeSigma2 > 0.0) sigma2_ = takeSigma2;
+  sigma2_ = effectiveScale(cost.scale, takeSigma2, sigma2_, cost.takeFloor).sigma2;
   for (int a = 0; a < numPoses_; ++a)
     for (int b = a + 1; b < numPoses_; ++b) labels_.push_back({a, b});
   patches_.resize(nf);

@@ -237,6 +237,57 @@ TEST_F(CliTest, AbsurdParameters) {
   expectFailure("retarget --take '" + take + "'", "missing --rig");
 }
 
+// Issue 11's options: the neutral window, the displacement, stable-marker and cost-scale choices, each refused with
+// the accepted values when wrong, and each decision stated in report.json.
+TEST_F(CliTest, TakeDecisionsAreOptionsAndAreStatedInTheReport) {
+  expectFailure(retarget("--neutral-frames 5-2"), "--neutral-frames");
+  expectFailure(retarget("--neutral-frames a-b"), "--neutral-frames");
+  expectFailure(retarget("--neutral-frames 0-99999"), "99999");
+  expectFailure(retarget("--neutral-frame 3 --neutral-frames 0-4"), "--neutral-frames");
+  expectFailure(retarget("--displacement actor"), "auto, rig, take");
+  expectFailure(retarget("--stable-choice skull"), "auto, rig, take");
+  expectFailure(retarget("--cost-scale mean"), "take, rig, raw");
+  expectFailure(retarget("--raw-costs"), "unknown option --raw-costs");
+
+  // The tiny take is made on the tiny rig, neutral at frame 0 only: auto measures from the rig's neutral.
+  const std::string out = dir.str("out-default");
+  auto r = runCli(retarget("--cost-scale rig --out '" + out + "'"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("displacement from the rig's neutral"), std::string::npos) << r.output;
+  const auto report = blendmap::core::Json::parseFile(out + "/report.json");
+  const auto* align = report.find("alignment");
+  ASSERT_NE(align, nullptr);
+  EXPECT_EQ(align->find("neutral_frames")->asNumber(), 1);
+  EXPECT_EQ(align->find("displacement_requested")->asString(), "auto");
+  EXPECT_EQ(align->find("displacement")->asString(), "rig") << "the tiny take is made on the tiny rig";
+  EXPECT_FALSE(align->find("displacement_reason")->asString().empty());
+  const auto* costs = report.find("costs");
+  ASSERT_NE(costs, nullptr);
+  EXPECT_EQ(costs->find("scale")->asString(), "rig");
+  EXPECT_EQ(costs->find("scale_requested")->asString(), "rig");
+  const double sigma2 = costs->find("sigma2")->asNumber();
+  EXPECT_EQ(sigma2, costs->find("rig_sigma2")->asNumber());
+  EXPECT_NEAR(costs->find("ks_absolute")->asNumber(), 0.1 * sigma2, 1e-9 * sigma2) << "the default k_s is 0.1";
+
+  // Frames 0-4 hold expressions: their median is no rig neutral, which the decision sees.
+  const std::string window = dir.str("out-window");
+  r = runCli(retarget("--neutral-frames 0-4 --out '" + window + "'"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("neutral frames 0-4 (median)"), std::string::npos) << r.output;
+  const auto w = blendmap::core::Json::parseFile(window + "/report.json");
+  EXPECT_EQ(w.find("alignment")->find("neutral_frames")->asNumber(), 5);
+  EXPECT_EQ(w.find("alignment")->find("displacement")->asString(), "take");
+
+  const std::string forced = dir.str("out-forced");
+  r = runCli(retarget("--displacement take --stable-choice take --out '" + forced + "'"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto f = blendmap::core::Json::parseFile(forced + "/report.json");
+  EXPECT_EQ(f.find("alignment")->find("displacement")->asString(), "take");
+  EXPECT_EQ(f.find("alignment")->find("stable_choice")->asString(), "take");
+  EXPECT_EQ(f.find("costs")->find("scale")->asString(), "take");
+  EXPECT_NEAR(f.find("costs")->find("sigma2")->asNumber(), f.find("costs")->find("take_sigma2")->asNumber(), 1e-12);
+}
+
 TEST_F(CliTest, SynthBadInput) {
   const std::string curves = dir.str("curves.csv");
   expectFailure("synth --rig '" + rig + "' --curves '" + curves + "'", "curves.csv");

@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "core/align/alignment.h"
+#include "core/align/stable_markers.h"
 #include "core/blend/pose_set_blender.h"
 #include "core/export/rig_unit.h"
 #include "core/math/pose_pair_qp.h"
+#include "core/model/cost_scale.h"
 #include "core/model/feature_graph.h"
 #include "core/retarget/frame_solution.h"
 #include "core/retarget/global_solver.h"
@@ -44,8 +46,12 @@ TEST(EnumNames, CoreTablesRoundTrip) {
                   {"geodesic", "knn", "mesh"});
   expectRoundTrip(kWeightDomainNames, {WeightDomain::Simplex, WeightDomain::Box}, {"simplex", "box"});
   expectRoundTrip(kSetBlendModeNames, {SetBlendMode::Partition, SetBlendMode::PerPose}, {"partition", "per-pose"});
-  expectRoundTrip(kDisplacementReferenceNames, {DisplacementReference::RigNeutral, DisplacementReference::NeutralFrame},
-                  {"rig", "take"});
+  expectRoundTrip(kDisplacementReferenceNames,
+                  {DisplacementReference::Auto, DisplacementReference::RigNeutral, DisplacementReference::NeutralFrame},
+                  {"auto", "rig", "take"});
+  expectRoundTrip(kCostScaleNames, {CostScale::Take, CostScale::Rig, CostScale::Raw}, {"take", "rig", "raw"});
+  expectRoundTrip(kStableChoiceNames, {StableChoice::Auto, StableChoice::Rig, StableChoice::Take},
+                  {"auto", "rig", "take"});
   expectRoundTrip(kSolverKindNames, {SolverKind::Bp, SolverKind::Independent, SolverKind::Global, SolverKind::PoseSets},
                   {"bp", "independent", "global", "sets"});
   EXPECT_EQ(test::errorOf([] { parseSolverKind("BP"); }), "unknown solver 'BP' (use bp, independent, global or sets)");
@@ -69,7 +75,7 @@ TEST(EnumNames, UnknownNamesAreRefusedWithTheAcceptedOnes) {
             "unknown weight domain 'Simplex' (use simplex or box)");
   EXPECT_EQ(test::errorOf([] { kSetBlendModeNames.parse(""); }), "unknown blend mode '' (use partition or per-pose)");
   EXPECT_EQ(test::errorOf([] { kDisplacementReferenceNames.parse("neutral"); }),
-            "unknown displacement reference 'neutral' (use rig or take)");
+            "unknown displacement reference 'neutral' (use auto, rig or take)");
   EXPECT_FALSE(kWeightDomainNames.find("simplex ").has_value()) << "names match exactly";
 }
 

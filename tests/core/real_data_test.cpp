@@ -60,8 +60,11 @@ TEST_F(IctLiveLink, BpIsSmootherThanTheBaselineAtEqualError) {
   RecordProperty("dense_rms_ratio_bp_over_independent", std::to_string(rmsB / rmsI));
   std::cout << "ICT + Live Link: flips " << flipsI << " -> " << flipsB << ", poses/frame " << posesI << " -> " << posesB
             << ", dense RMS " << rmsI << " -> " << rmsB << " cm\n";
-  EXPECT_LE(flipsB * 10.0, flipsI) << "BP must flip at least 10x fewer labels than the baseline";
-  EXPECT_LE(posesB * 2.0, posesI) << "BP must use at least 2x fewer poses per frame";
+  // Issue 11's bar for the defaults: smooth (at most 0.2x the flips), but not collapsed onto one set (between 0.25x
+  // and 0.6x the poses per frame).
+  EXPECT_LE(flipsB, 0.2 * flipsI) << "BP must flip at most 0.2x the baseline's labels";
+  EXPECT_LE(posesB, 0.6 * posesI) << "BP must use at most 0.6x the baseline's poses per frame";
+  EXPECT_GE(posesB, 0.25 * posesI) << "BP must not collapse onto a few sets (at least 0.25x the baseline's poses)";
   EXPECT_LE(rmsB, 1.05 * rmsI) << "BP's dense RMS must be no worse than 1.05x the baseline's";
   // Both beat doing nothing, and the take really was 358 frames of 100 markers on the 1596-label problem.
   EXPECT_LT(rmsB, metric(bp, "dense_rms_do_nothing"));

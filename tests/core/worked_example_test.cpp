@@ -73,8 +73,10 @@ TEST_P(WorkedExample, OutputsMatchThoseBeforeTheLayeredArchitecture) {
   const std::string solver = GetParam();
   const Json& ref = *reference->find("solvers")->find(solver);
   const std::string out = dir->str("out-" + solver);
-  // The reference predates the global solve's regularisation: `off` is that solve, unchanged.
-  const std::string extra = solver == "global" ? " --global-reg off" : "";
+  // The reference predates the take-relative cost scale and the global solve's regularisation (issue 11): method.md's
+  // rig scale and `--global-reg off` are those solves, unchanged. (The defaults on this take are checked by
+  // real_data_test.cpp against the baseline.)
+  const std::string extra = std::string(" --cost-scale rig") + (solver == "global" ? " --global-reg off" : "");
   auto r = runCli("retarget --rig '" + data + "/ict-facekit' --take '" + dir->str("take/markers.csv") + "' --map '" +
                   dir->str("take/map.csv") + "' --truth '" + dir->str("take/truth.pc2") + "' --solver " + solver +
                   extra + " --out '" + out + "' --quiet");

@@ -222,5 +222,5 @@ TEST(SessionValidation, AbsurdValuesAreRefusedNamingTheKeyAndTheRange) {
   EXPECT_EQ(edge.params.bp.damping, 0.999);
   EXPECT_EQ(edge.params.bp.maxSweeps, 10000);
   // A newer file is still told apart from a broken one.
-  EXPECT_NE(loadError(tmp, session(R"("version": 2)")).find("newer blendmap-studio"), std::string::npos);
+  EXPECT_NE(loadError(tmp, session(R"("version": 3)")).find("newer blendmap-studio"), std::string::npos);
 }
