@@ -1,6 +1,6 @@
-// The Parameters panel: the solver, k_s and k_t (logarithmic sliders with typed entries), the BP sweep cap and
-// damping. A change calls Actions::setParams, which re-solves the visible frame at once and the take behind it;
-// the panel shows how long those took.
+// The Parameters panel: the solver, k_s and k_t (logarithmic sliders with typed entries) with their absolute values
+// under the cost scale in use, the BP sweep cap and damping. A change calls Actions::setParams, which re-solves the
+// visible frame at once and the take behind it; the panel shows how long those took.
 
 #include <imgui.h>
 
@@ -41,6 +41,27 @@ void parametersPanel(StudioUi& ui) {
                             "spatial smoothness: the cost of neighbouring features using different pose sets");
     changed |= logParameter("k_t", &p.kt, lim::kKt.min, lim::kKt.max,
                             "temporal smoothness: the cost of a feature changing its pose set between frames");
+    {
+      // k is relative to sigma^2 (per patch marker); what it weighs in squared rig units, and in method.md's rig
+      // normalisation, is what lets two takes' settings be compared.
+      const CostScaleModel& c = m.costScale;
+      ImGui::BeginGroup();
+      ImGui::TextDisabled("relative to the %s scale; absolute:", c.scale.c_str());
+      ImGui::TextDisabled("k_s %.3g  k_t %.3g", p.ks * c.sigma2, p.kt * c.sigma2);
+      ImGui::EndGroup();
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "k_s and k_t are relative to sigma^2 = %.4g squared rig units (%s).\n"
+            "Absolute: k_s %.4g, k_t %.4g squared rig units per patch marker.\n"
+            "In method.md's rig units (sigma^2 = %.4g): k_s %.3g, k_t %.3g.\n"
+            "The take's median patch motion: %.4g.",
+            c.sigma2,
+            c.scale == "take"  ? "the take's own motion"
+            : c.scale == "rig" ? "the rig's poses"
+                               : "raw",
+            p.ks * c.sigma2, p.kt * c.sigma2, c.rigSigma2, p.ks * c.sigma2 / c.rigSigma2, p.kt * c.sigma2 / c.rigSigma2,
+            c.takeSigma2);
+    }
     int sweeps = p.bp.maxSweeps;
     ImGui::SetNextItemWidth(-60);
     // The ranges are the command line's and the session's (core/retarget/solve_limits.h); logarithmic so the

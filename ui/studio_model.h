@@ -142,6 +142,14 @@ struct CurvesModel {
   std::vector<std::vector<float>> series;  ///< one per name, one value per frame (NaN where unsolved)
 };
 
+/// What k_s and k_t are relative to (core/model/cost_scale.h): the panel shows the absolute values beside them.
+struct CostScaleModel {
+  std::string scale;        ///< "take", "rig" or "raw": the scale in use
+  double sigma2 = 1.0;      ///< the normalisation in use, squared rig units (1 for raw)
+  double rigSigma2 = 1.0;   ///< method.md's rig sigma^2, squared rig units
+  double takeSigma2 = 0.0;  ///< the take's median patch motion, squared rig units
+};
+
 struct StudioModel {
   std::string documentName;  ///< "embedded default" or the take's file name
   bool hasDocument = false;
@@ -152,6 +160,7 @@ struct StudioModel {
   std::vector<std::string> poseNames;
   std::vector<std::string> featureNames;  ///< marker name of each feature
 
+  CostScaleModel costScale;
   SolverView bp, independent;
   ColorBar colorBar;
   TimelineModel timeline;

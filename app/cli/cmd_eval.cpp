@@ -28,7 +28,8 @@ int runEval(const std::vector<std::string>& args) {
   setSynopsis(
       a, "blendmap eval --rig <ict-facekit> [--livelink <take.csv>] [--animface <dir> --map <map.csv>] --out <dir>");
   std::string rigPath, livelink, animface, map = "assets/maps/animface_ict.csv", takePath, takeMap, takeTruth,
-                                           takeOptions, takesList, variantsPath, only, featuredList, outDir;
+                                           takeOptions, takeName = "take", takesList, variantsPath, only, featuredList,
+                                           outDir;
   int stride = 1, holdout = 5;
   bool noFigures = false, quiet = false;
   add(a, TextOption{"rig", "PATH", "rig folder (ICT-FaceKit)"}, rigPath);
@@ -43,6 +44,9 @@ int runEval(const std::vector<std::string>& args) {
       takePath);
   add(a, TextOption{"take-map", "PATH", "marker map for --take"}, takeMap);
   add(a, TextOption{"take-truth", "PATH", "truth PC2 for --take (dense RMS)"}, takeTruth);
+  add(a,
+      TextOption{"take-name", "NAME", "name of --take in the results (file names: letters, digits, _ and -)", "take"},
+      takeName);
   add(a, TextOption{"take-options", "OPTIONS", "retarget options every variant gets on --take (e.g. \"--holdout 4\")"},
       takeOptions);
   add(a, TextOption{"takes", "LIST", "comma-separated subset of ict,ict_holdout,jaw,eyebrows", "all that are given"},
@@ -97,7 +101,13 @@ int runEval(const std::vector<std::string>& args) {
       takes.push_back(animFaceTake(rig, "animface_eyebrows", "AnimFace Eyebrows (real optical mocap, 41 markers)",
                                    dir + "/EyebrowsMoCap.ma", map, holdout, stride));
   }
-  if (!takePath.empty()) takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions));
+  if (!takeName.empty() &&
+      takeName.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+          std::string::npos) {
+    if (!takePath.empty()) takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions, takeName));
+  } else {
+    throw UsageError("--take-name '" + takeName + "': use letters, digits, _ and - only (it names the result files)");
+  }
   if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink, --animface or --take)");
   core::prepareOutputFolder(outDir);  // a clear error now (read-only, not a folder), not after the runs
   std::vector<EvalRun> all;

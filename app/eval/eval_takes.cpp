@@ -60,9 +60,9 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
 }
 
 EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::string& mapPath,
-                  const std::string& truthPath, const std::string& baseOptions) {
+                  const std::string& truthPath, const std::string& baseOptions, const std::string& name) {
   EvalTake t;
-  t.name = "take";
+  t.name = name;
   t.title = takePath;
   t.take = std::make_shared<const core::Take>(core::loadTake(takePath));
   core::MarkerMap map;

@@ -122,6 +122,13 @@ void StudioApp::adopt(std::unique_ptr<Document> doc, bool rebuilt) {
                    std::to_string(doc_->take.numMarkers()) + " markers, " + std::to_string(doc_->numFrames()) +
                    " frames at " + std::to_string(static_cast<int>(std::lround(doc_->take.fps))) + " fps" +
                    (doc_->truth.empty() ? "" : "; truth loaded");
+  {
+    const core::PatchCostModel& costs = doc_->retargeter->costs();
+    model_.costScale.scale = core::kCostScaleNames.str(costs.usedScale());
+    model_.costScale.sigma2 = costs.usedScale() == core::CostScale::Raw ? 1.0 : costs.sigma2();
+    model_.costScale.rigSigma2 = costs.rigSigma2();
+    model_.costScale.takeSigma2 = doc_->retargeter->takeSigma2();
+  }
   model_.bp = ui::SolverView{};
   model_.independent = ui::SolverView{};
   model_.inspector = ui::InspectorModel{};
