@@ -28,8 +28,8 @@ int runEval(const std::vector<std::string>& args) {
   setSynopsis(
       a, "blendmap eval --rig <ict-facekit> [--livelink <take.csv>] [--animface <dir> --map <map.csv>] --out <dir>");
   std::string rigPath, livelink, animface, map = "assets/maps/animface_ict.csv", takePath, takeMap, takeTruth,
-                                           takeOptions, takeName = "take", takesList, variantsPath, only, featuredList,
-                                           outDir;
+                                           takeOptions, takeName = "take", takeTitle, takesList, variantsPath, only,
+                                           featuredList, outDir;
   int stride = 1, holdout = 5;
   bool noFigures = false, quiet = false;
   add(a, TextOption{"rig", "PATH", "rig folder (ICT-FaceKit)"}, rigPath);
@@ -47,6 +47,7 @@ int runEval(const std::vector<std::string>& args) {
   add(a,
       TextOption{"take-name", "NAME", "name of --take in the results (file names: letters, digits, _ and -)", "take"},
       takeName);
+  add(a, TextOption{"take-title", "TEXT", "heading of --take in the results", "its path"}, takeTitle);
   add(a, TextOption{"take-options", "OPTIONS", "retarget options every variant gets on --take (e.g. \"--holdout 4\")"},
       takeOptions);
   add(a, TextOption{"takes", "LIST", "comma-separated subset of ict,ict_holdout,jaw,eyebrows", "all that are given"},
@@ -104,7 +105,8 @@ int runEval(const std::vector<std::string>& args) {
   if (!takeName.empty() &&
       takeName.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
           std::string::npos) {
-    if (!takePath.empty()) takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions, takeName));
+    if (!takePath.empty())
+      takes.push_back(fileTake(rig, takePath, takeMap, takeTruth, takeOptions, takeName, takeTitle));
   } else {
     throw UsageError("--take-name '" + takeName + "': use letters, digits, _ and - only (it names the result files)");
   }

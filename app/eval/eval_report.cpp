@@ -17,10 +17,28 @@ std::string runsTableMarkdown(const EvalTake& take, const std::vector<EvalRun>& 
   const bool truth = !take.truth.empty();
   bool heldout = false;
   for (const auto& r : runs) heldout |= std::isfinite(r.metrics.heldoutMarkerRms);
-  std::string out = "| variant | options | label flips | edge disc. | poses/frame | active poses/frame |";
+  // The error every row is compared with: the most accurate regularised global solve (family "global"), the
+  // baseline a TD would reach for first. Dense RMS with truth, else held-out marker RMS.
+  auto errorOf = [&](const EvalRun& r) {
+    if (!r.error.empty()) return std::nan("");
+    return truth ? r.metrics.denseRms : heldout ? r.metrics.heldoutMarkerRms : std::nan("");
+  };
+  const EvalRun* global = nullptr;
+  for (const auto& r : runs)
+    if (r.variant.family == "global" && std::isfinite(errorOf(r)) && (!global || errorOf(r) < errorOf(*global)))
+      global = &r;
+  std::string out;
+  if (global) {
+    const double doNothing = truth ? global->metrics.denseRmsDoNothing : global->heldoutDoNothing;
+    out += "x global: each row's " + std::string(truth ? "dense RMS" : "held-out marker RMS") + " over that of `" +
+           global->variant.name + "`, the most accurate regularised global solve (" + f("%.4f", errorOf(*global)) +
+           ", " + f("%.3f", errorOf(*global) / doNothing) + " of doing nothing); below 1 beats it.\n\n";
+  }
+  out += "| variant | options | label flips | edge disc. | poses/frame | active poses/frame |";
   std::string rule = "|---|---|---|---|---|---|";
   if (truth) out += " dense RMS | dense / do-nothing | jitter ratio |", rule += "---|---|---|";
   if (heldout) out += " held-out marker RMS | held-out / do-nothing |", rule += "---|---|";
+  if (global) out += " x global |", rule += "---|";
   out += " marker RMS | solve ms/frame |\n";
   rule += "---|---|\n";
   out += rule;
@@ -38,6 +56,7 @@ std::string runsTableMarkdown(const EvalTake& take, const std::vector<EvalRun>& 
              f("%.2f", m.jitterRatio) + " |";
     if (heldout)
       out += " " + f("%.4f", m.heldoutMarkerRms) + " | " + f("%.3f", m.heldoutMarkerRms / r.heldoutDoNothing) + " |";
+    if (global) out += " " + f("%.3f", errorOf(r) / errorOf(*global)) + " |";
     out += " " + f("%.4f", m.markerRms) + " | " + f("%.1f", r.solveMsPerFrame) + " |\n";
   }
   return out;

@@ -60,10 +60,11 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
 }
 
 EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::string& mapPath,
-                  const std::string& truthPath, const std::string& baseOptions, const std::string& name) {
+                  const std::string& truthPath, const std::string& baseOptions, const std::string& name,
+                  const std::string& title) {
   EvalTake t;
   t.name = name;
-  t.title = takePath;
+  t.title = title.empty() ? takePath : title;
   t.take = std::make_shared<const core::Take>(core::loadTake(takePath));
   core::MarkerMap map;
   if (!mapPath.empty()) map = core::readMarkerMap(mapPath, rig.numVertices());

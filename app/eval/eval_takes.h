@@ -21,6 +21,7 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
 
 /// Any take file (markers named v<index> or a map), with an optional truth PC2; `baseOptions` as in EvalTake.
 EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::string& mapPath,
-                  const std::string& truthPath, const std::string& baseOptions, const std::string& name = "take");
+                  const std::string& truthPath, const std::string& baseOptions, const std::string& name = "take",
+                  const std::string& title = "");
 
 }  // namespace blendmap::app

@@ -34,6 +34,12 @@ TEST(EvalCli, RunsEveryFamilyAndWritesTablesAndFigures) {
     EXPECT_NE(md.find(std::string("| ") + name + " |"), std::string::npos) << name << "\n" << md;
   EXPECT_EQ(md.find("failed"), std::string::npos) << md;
   EXPECT_NE(md.find("held-out marker RMS"), std::string::npos);
+  // Every row against the most accurate regularised global solve (the only one here), which reads 1.000 itself.
+  EXPECT_NE(md.find("x global: each row's held-out marker RMS over that of `global lt=0`"), std::string::npos) << md;
+  const size_t row = md.find("| global lt=0 |");
+  ASSERT_NE(row, std::string::npos);
+  const std::string globalRow = md.substr(row, md.find('\n', row) - row);
+  EXPECT_NE(globalRow.find("| 1.000 |"), std::string::npos) << globalRow;
   const std::string csv = slurp(dir.str("out/runs.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6) << csv;
   for (const char* png :
@@ -42,6 +48,16 @@ TEST(EvalCli, RunsEveryFamilyAndWritesTablesAndFigures) {
     ASSERT_GT(bytes.size(), 100u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
   }
+}
+
+TEST(EvalCli, ATakeNameMustBeAFileName) {
+  blendmap::test::TempDir dir("blendmap-eval-name");
+  const std::string rig = blendmap::test::writeTinyRig(dir.str("rig"));
+  const std::string take = blendmap::test::writeTinyTake(dir.str("take.csv"), 10);
+  auto r =
+      runCli("eval --rig '" + rig + "' --take '" + take + "' --take-name '../escape' --out '" + dir.str("out") + "'");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--take-name '../escape'"), std::string::npos) << r.output;
 }
 
 TEST(EvalCli, HoldoutExcludesMarkersFromAlignmentAndSolveForEverySolver) {
