@@ -224,3 +224,37 @@ TEST(SessionValidation, AbsurdValuesAreRefusedNamingTheKeyAndTheRange) {
   // A newer file is still told apart from a broken one.
   EXPECT_NE(loadError(tmp, session(R"("version": 3)")).find("newer blendmap-studio"), std::string::npos);
 }
+
+// Version 2 (issue 11) saves the displacement, stable-marker and cost-scale choices; a version-1 session said
+// nothing of them and was solved with the rig's neutral, the rig's stable markers and the rig's cost scale, so it
+// must reopen with exactly those (not with today's defaults, which would change what the user saw).
+TEST(SessionVersions, Version1ReopensWithTheRigChoicesAndVersion2KeepsEveryChoice) {
+  TempDir tmp;
+  const std::string v1 = tmp.write("v1.session.json", session(R"("document": {"demo": true})"));
+  const studio::Session old = studio::loadSessionFile(v1);
+  EXPECT_EQ(old.source.displacement, core::DisplacementReference::RigNeutral);
+  EXPECT_EQ(old.source.stableChoice, core::StableChoice::Rig);
+  EXPECT_EQ(old.source.costScale, core::CostScale::Rig);
+
+  const std::string v2 = tmp.write(
+      "v2.session.json", R"({"format": "blendmap-studio session", "version": 2, "document": {"demo": true}})");
+  const studio::Session fresh = studio::loadSessionFile(v2);
+  EXPECT_EQ(fresh.source.displacement, core::DisplacementReference::Auto);
+  EXPECT_EQ(fresh.source.stableChoice, core::StableChoice::Auto);
+  EXPECT_EQ(fresh.source.costScale, core::CostScale::Take);
+
+  studio::Session s;
+  s.source.displacement = core::DisplacementReference::NeutralFrame;
+  s.source.stableChoice = core::StableChoice::Take;
+  s.source.costScale = core::CostScale::Raw;
+  const std::string path = tmp.str("round.session.json");
+  studio::saveSessionFile(s, path);
+  const studio::Session back = studio::loadSessionFile(path);
+  EXPECT_EQ(back.source.displacement, core::DisplacementReference::NeutralFrame);
+  EXPECT_EQ(back.source.stableChoice, core::StableChoice::Take);
+  EXPECT_EQ(back.source.costScale, core::CostScale::Raw);
+  EXPECT_NE(core::readTextFile(path, "session").find("\"version\": 2"), std::string::npos);
+
+  EXPECT_NE(loadError(tmp, session(R"("document": {"demo": true, "cost_scale": "median"})")).find("cost_scale"),
+            std::string::npos);
+}
