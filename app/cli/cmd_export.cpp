@@ -7,6 +7,7 @@
 #include "app/options/command_line.h"
 #include "app/options/option_spec.h"
 #include "core/export/gltf_export.h"
+#include "core/export/livelink_export.h"
 #include "core/export/mdd.h"
 #include "core/export/retarget_folder.h"
 #include "core/export/rig_unit.h"
@@ -23,21 +24,30 @@ int runExport(const std::vector<std::string>& args) {
   CLI::App a(
       "Exports a retarget output folder for DCC tools. glb: the rig as a glTF 2.0 binary, its poses as morph targets\n"
       "(names in extras.targetNames) keyed by curves.csv at the take's frame rate, in metres. mdd: mesh.pc2 as a\n"
-      "big-endian MDD point cache (rig units) for Houdini and Blender.",
+      "big-endian MDD point cache (rig units) for Houdini and Blender. livelink: curves.csv as a Live Link Face CSV\n"
+      "for Unreal (the 52 ARKit channels from the rig's poses by --channel-map or the built-in map for ARKit and\n"
+      "ICT-style _L/_R names; head and eye rotations 0).",
       "blendmap export");
-  setSynopsis(
-      a, "blendmap export --from <retarget out dir> --rig <rig> --format glb|mdd --out <file> [--rig-unit cm|mm|m]");
-  std::string from, rigPath, format, out, unit;
+  setSynopsis(a,
+              "blendmap export --from <retarget out dir> --rig <rig> --format glb|mdd|livelink --out <file> "
+              "[--rig-unit cm|mm|m] "
+              "[--channel-map map.json]");
+  std::string from, rigPath, format, out, unit, channelMap;
   bool quiet = false;
   add(a, TextOption{"from", "DIR", "output folder of `blendmap retarget --out` (curves.csv, mesh.pc2, report.json)"},
       from);
   add(a, TextOption{"rig", "PATH", "the rig folder or rig.json the take was retargeted on"}, rigPath);
-  add(a, ChoiceOption{"format", "", {"glb", "mdd"}, "what to write"}, format);
+  add(a, ChoiceOption{"format", "", {"glb", "mdd", "livelink"}, "what to write"}, format);
   add(a, TextOption{"out", "PATH", "output file"}, out);
   add(a,
       ChoiceOption{"rig-unit", "", core::kRigUnitNames.names(), "the rig's length unit (glb)",
                    "guessed from the head's size"},
       unit);
+  add(a,
+      TextOption{"channel-map", "PATH",
+                 "livelink: JSON of ARKit name <- rig pose(s), gain, offset, clamp (see core/export/livelink_export.h)",
+                 "ARKit and ICT-style _L/_R names"},
+      channelMap);
   add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
   if (!parseCommandLine(a, args)) return 0;
   for (const char* name : {"from", "rig", "format", "out"}) require(a, name);
@@ -68,8 +78,20 @@ int runExport(const std::vector<std::string>& args) {
     core::writeFileAtomic(out, core::gltfBinary(rig, curves, times, o));
     what = std::to_string(rig.numPoses()) + " morph targets, " + std::to_string(frames) + " keys at " +
            core::fmt("%g", folder.fps) + " fps, rig unit " + core::rigUnitName(u);
+  } else if (format == "livelink") {
+    const core::ChannelMap map =
+        channelMap.empty() ? core::defaultChannelMap(rig.poseNames) : core::readChannelMap(channelMap, rig.poseNames);
+    core::writeFileAtomic(out, core::liveLinkCsv(curves, folder.fps, map));
+    const std::vector<std::string> unmapped = map.unmapped();
+    what = std::to_string(frames) + " frames at " + core::fmt("%g", folder.fps) + " fps, " +
+           std::to_string(core::liveLinkBlendShapeNames().size() - unmapped.size()) + " of " +
+           std::to_string(core::liveLinkBlendShapeNames().size()) + " ARKit channels mapped";
+    if (!unmapped.empty()) {
+      what += "; written 0:";
+      for (const std::string& n : unmapped) what += " " + n;
+    }
   } else {
-    throw core::Error("unknown export format '" + format + "'; use glb or mdd");
+    throw core::Error("unknown export format '" + format + "'; use glb, mdd or livelink");
   }
   if (!quiet)
     std::printf("blendmap export: wrote %s (%s) in %.0f ms\n", out.c_str(), what.c_str(),
