@@ -8,6 +8,7 @@
 #include "app/options/option_spec.h"
 #include "core/export/gltf_export.h"
 #include "core/export/livelink_export.h"
+#include "core/export/maya_anim.h"
 #include "core/export/mdd.h"
 #include "core/export/retarget_folder.h"
 #include "core/export/rig_unit.h"
@@ -26,18 +27,19 @@ int runExport(const std::vector<std::string>& args) {
       "(names in extras.targetNames) keyed by curves.csv at the take's frame rate, in metres. mdd: mesh.pc2 as a\n"
       "big-endian MDD point cache (rig units) for Houdini and Blender. livelink: curves.csv as a Live Link Face CSV\n"
       "for Unreal (the 52 ARKit channels from the rig's poses by --channel-map or the built-in map for ARKit and\n"
-      "ICT-style _L/_R names; head and eye rotations 0).",
+      "ICT-style _L/_R names; head and eye rotations 0). anim: curves.csv as Maya .anim curves for a blendShape\n"
+      "node (--anim-node) whose targets are the rig's pose names.",
       "blendmap export");
   setSynopsis(a,
-              "blendmap export --from <retarget out dir> --rig <rig> --format glb|mdd|livelink --out <file> "
+              "blendmap export --from <retarget out dir> --rig <rig> --format glb|mdd|livelink|anim --out <file> "
               "[--rig-unit cm|mm|m] "
               "[--channel-map map.json]");
-  std::string from, rigPath, format, out, unit, channelMap;
+  std::string from, rigPath, format, out, unit, channelMap, animNode = "blendShape1";
   bool quiet = false;
   add(a, TextOption{"from", "DIR", "output folder of `blendmap retarget --out` (curves.csv, mesh.pc2, report.json)"},
       from);
   add(a, TextOption{"rig", "PATH", "the rig folder or rig.json the take was retargeted on"}, rigPath);
-  add(a, ChoiceOption{"format", "", {"glb", "mdd", "livelink"}, "what to write"}, format);
+  add(a, ChoiceOption{"format", "", {"glb", "mdd", "livelink", "anim"}, "what to write"}, format);
   add(a, TextOption{"out", "PATH", "output file"}, out);
   add(a,
       ChoiceOption{"rig-unit", "", core::kRigUnitNames.names(), "the rig's length unit (glb)",
@@ -48,6 +50,7 @@ int runExport(const std::vector<std::string>& args) {
                  "livelink: JSON of ARKit name <- rig pose(s), gain, offset, clamp (see core/export/livelink_export.h)",
                  "ARKit and ICT-style _L/_R names"},
       channelMap);
+  add(a, TextOption{"anim-node", "NAME", "anim: the Maya blendShape node the curves are for", "blendShape1"}, animNode);
   add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
   if (!parseCommandLine(a, args)) return 0;
   for (const char* name : {"from", "rig", "format", "out"}) require(a, name);
@@ -90,8 +93,12 @@ int runExport(const std::vector<std::string>& args) {
       what += "; written 0:";
       for (const std::string& n : unmapped) what += " " + n;
     }
+  } else if (format == "anim") {
+    core::writeFileAtomic(out, core::mayaAnim(curves, rig.poseNames, folder.fps, animNode));
+    what = std::to_string(rig.numPoses()) + " curves on " + animNode + ", " + std::to_string(frames) +
+           " linear keys each, timeUnit " + core::mayaTimeUnit(folder.fps);
   } else {
-    throw core::Error("unknown export format '" + format + "'; use glb, mdd or livelink");
+    throw core::Error("unknown export format '" + format + "'; use glb, mdd, livelink or anim");
   }
   if (!quiet)
     std::printf("blendmap export: wrote %s (%s) in %.0f ms\n", out.c_str(), what.c_str(),
