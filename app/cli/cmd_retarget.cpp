@@ -1,10 +1,15 @@
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 
 #include "app/cli/commands.h"
+#include "app/cli/export_formats.h"
 #include "app/cli/solve_options.h"
 #include "app/options/command_line.h"
+#include "core/export/retarget_folder.h"
+#include "core/formats/rig_io.h"
 #include "core/pipeline/pipeline.h"
+#include "core/util/text_file.h"
 
 namespace blendmap::app {
 
@@ -29,16 +34,43 @@ int runRetarget(const std::vector<std::string>& args) {
       job.truthPath);
   add(a, TextOption{"out", "DIR", "output folder (created; existing files of the same names are replaced)"},
       job.outDir);
+  std::string exports;
+  ExportSettings exportSettings;
+  add(a,
+      TextOption{"export", "LIST",
+                 "also write DCC files beside the results: comma-separated glb, anim, livelink, mdd (as `blendmap "
+                 "export`; result.glb, result.anim, result_livelink.csv, result.mdd)"},
+      exports);
+  declareExportSettings(a, exportSettings);
   add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
   SolveOptionValues solve;
   declareSolveOptions(a, solve);
   if (!parseCommandLine(a, args)) return 0;
   readSolveOptions(a, solve, job);
   for (const char* name : {"rig", "take", "out"}) require(a, name);
+  std::vector<std::string> formats;
+  for (const std::string& f : core::splitFields(exports)) {
+    if (f.empty()) continue;
+    const auto& known = exportFormats();
+    if (std::find(known.begin(), known.end(), f) == known.end())
+      throw UsageError("--export: unknown format '" + f + "' (use glb, anim, livelink, mdd)");
+    if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
+  }
   core::RetargetResult r = core::runRetargetJob(job);
   if (!quiet) {
     std::cout << r.summary;
     std::cout << "  wrote               " << job.outDir << "/{labels.csv, curves.csv, mesh.pc2, report.json}\n";
+  }
+  if (!formats.empty()) {
+    // The results are in place; each export is written atomically beside them (a failed one leaves them intact).
+    const core::RetargetFolder folder = core::readRetargetFolder(job.outDir);
+    const core::Rig rig = core::loadRig(job.rigPath);
+    exportSettings.quiet = quiet;
+    for (const std::string& f : formats) {
+      const std::string path = job.outDir + "/" + exportFileName(f);
+      const std::string what = exportRetargetFolder(folder, rig, f, path, exportSettings);
+      if (!quiet) std::cout << "  exported            " << path << " (" << what << ")\n";
+    }
   }
   return 0;
 }

@@ -206,3 +206,36 @@ TEST_F(ExportTest, ReportStatesTheCurveFitResidual) {
 
 }  // namespace
 }  // namespace blendmap
+
+namespace blendmap {
+namespace {
+
+// `retarget --export` writes the DCC files beside the results, each the same bytes `blendmap export` writes.
+TEST(RetargetExport, WritesEveryFormatBesideTheResultsAsExportDoes) {
+  test::TempDir dir("blendmap-retarget-export");
+  const std::string rig = test::writeTinyRig(dir.str("rig"));
+  const std::string take = test::writeTinyTake(dir.str("take.csv"), 20);
+  const std::string out = dir.str("out");
+  auto r = runCli("retarget --rig '" + rig + "' --take '" + take +
+                  "' --fps 30 --rig-unit cm --export glb,anim,livelink,mdd --out '" + out + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* name : {"result.glb", "result.anim", "result_livelink.csv", "result.mdd"}) {
+    EXPECT_NE(r.output.find(std::string("exported            ") + out + "/" + name), std::string::npos) << r.output;
+    const std::string solo = dir.str(std::string("solo-") + name);
+    const std::string format =
+        std::string(name) == "result_livelink.csv" ? "livelink" : fs::path(name).extension().string().substr(1);
+    auto e = runCli("export --from '" + out + "' --rig '" + rig + "' --format " + format + " --rig-unit cm --out '" +
+                    solo + "' --quiet");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_EQ(test::slurp(out + "/" + name), test::slurp(solo)) << name;
+  }
+  // An unknown format is a usage error before anything is solved or written.
+  const std::string bad = dir.str("bad");
+  r = runCli("retarget --rig '" + rig + "' --take '" + take + "' --export glb,fbx --out '" + bad + "'");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown format 'fbx'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+}  // namespace
+}  // namespace blendmap
