@@ -25,6 +25,9 @@ struct Rig {
   /// Faces the halfedge mesh could not take as they are (core/mesh/polygon_mesh.h), counted by loadRig so the
   /// CLI can say so; they still give their vertices their neighbours.
   MeshDefects meshDefects;
+  /// Split vertices (seams, flat shading) merged on load because they coincide in the neutral and every pose
+  /// (glTF rigs, rig_weld.h); outputs are on the welded mesh.
+  int weldedVertices = 0;
 
   int numVertices() const { return static_cast<int>(neutral.rows()); }
   /// Number of non-neutral poses (n-1 in method.md's notation).

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "core/formats/gltf_rig.h"
 #include "core/formats/obj_mesh.h"
 #include "core/mesh/polygon_mesh.h"
 #include "core/util/atomic_file.h"
@@ -94,7 +95,14 @@ RigFiles filesFromManifest(const std::string& manifest) {
 
 Rig loadRig(const std::string& path, const RigLoadOptions& options) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path + ": rig not found (give a folder of OBJs or a rig.json)");
+  if (!fs::exists(path, ec)) throw Error(path + ": rig not found (give a folder of OBJs, a rig.json or a .glb)");
+  if (isGltfPath(path) && !fs::is_directory(path, ec)) {
+    requireRegularFile(path, "glTF rig");
+    checkMemoryLimit(8.0 * static_cast<double>(fs::file_size(path, ec)), options.limits, path, "the glTF rig");
+    Rig rig = loadGltfRig(path);
+    rig.meshDefects = PolygonMesh(rig.neutral, rig.faceOffsets, rig.faceIndices).defects();
+    return rig;
+  }
   RigFiles files = fs::is_directory(path, ec) ? filesFromFolder(path) : filesFromManifest(path);
   if (files.posePaths.size() < 2)
     throw Error(path + ": a rig needs at least two poses besides the neutral (found " +

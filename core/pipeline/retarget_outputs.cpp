@@ -162,6 +162,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   j.set("labels", r.labels().size());
   j.set("poses", r.rig().numPoses());
   j.set("vertices", r.rig().numVertices());
+  j.set("welded_vertices", r.rig().weldedVertices);
   j.set("rig", r.rig().source);
   j.set("take", r.take().source);
   j.set("fps", r.take().fps);
@@ -298,6 +299,7 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
          "  k_t = " + fmt("%g", s.params.kt) + "\n";
   out += "  rig     " + r.rig().source + "  (" + std::to_string(r.rig().numVertices()) + " vertices, " +
          std::to_string(r.rig().numPoses()) + " poses, " + std::to_string(r.labels().size()) + " pose sets" +
+         (r.rig().weldedVertices > 0 ? ", " + std::to_string(r.rig().weldedVertices) + " split vertices welded" : "") +
          (r.rig().meshDefects.empty() ? "" : ", " + r.rig().meshDefects.describe()) + ")\n";
   out += "  take    " + r.take().source + "  (" + std::to_string(nf) + " frames at " + fmt("%g", r.take().fps) +
          " fps, " + std::to_string(r.numFeatures()) + " features, " + std::to_string(r.graph().edges.size()) +
