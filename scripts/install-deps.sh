@@ -13,6 +13,12 @@ packages=(
   clang libclang-rt-dev  # the sanitizer build and the fuzzers (issue 10): clang, ASan/UBSan/libFuzzer runtimes
 )
 
+# tests/core/gltf_validator_test.cpp runs Khronos' glTF-Validator (npm) with node: Debian's nodejs and npm, unless a
+# node with npm is already installed (another vendor's nodejs package bundles npm and conflicts with Debian's).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
