@@ -14,5 +14,6 @@ int runDemo(const std::vector<std::string>& args);
 int runEval(const std::vector<std::string>& args);
 int runFitMap(const std::vector<std::string>& args);
 int runExport(const std::vector<std::string>& args);
+int runMap(const std::vector<std::string>& args);
 
 }  // namespace blendmap::app

@@ -25,8 +25,10 @@ const Command kCommands[] = {
     {"eval", "run takes x solvers x parameter sweeps and write result tables and plots", blendmap::app::runEval},
     {"fit-map", "make a marker map: align a take to the rig from a few landmarks and snap every marker",
      blendmap::app::runFitMap},
-    {"export", "write a retarget's results for DCC tools: a glTF binary with morph targets and curves, or an MDD cache",
+    {"export", "write a retarget's results for DCC tools: glTF with morph targets, Maya .anim, Live Link CSV, MDD",
      blendmap::app::runExport},
+    {"map", "marker maps: `map convert` carries a map from one export of a face to another by position",
+     blendmap::app::runMap},
 };
 
 // The top level only chooses the command: each command parses the rest of the line with its own options (and its

@@ -50,7 +50,7 @@ EvalTake animFaceTake(const core::Rig& rig, const std::string& name, const std::
     sub.fps = take.fps / stride;
     take = std::move(sub);
   }
-  const core::MarkerMap map = core::readMarkerMap(mapPath, rig.numVertices());
+  const core::MarkerMap map = core::readMarkerMap(mapPath, rig.numVertices(), &rig.neutral);
   t.vertices = core::resolveMarkerVertices(take, &map, rig.numVertices());
   t.take = std::make_shared<const core::Take>(std::move(take));
   // The defaults decide displacement (the actor's own neutral) and stable markers (the take's rigid cluster) from
@@ -67,7 +67,7 @@ EvalTake fileTake(const core::Rig& rig, const std::string& takePath, const std::
   t.title = title.empty() ? takePath : title;
   t.take = std::make_shared<const core::Take>(core::loadTake(takePath));
   core::MarkerMap map;
-  if (!mapPath.empty()) map = core::readMarkerMap(mapPath, rig.numVertices());
+  if (!mapPath.empty()) map = core::readMarkerMap(mapPath, rig.numVertices(), &rig.neutral);
   t.vertices = core::resolveMarkerVertices(*t.take, mapPath.empty() ? nullptr : &map, rig.numVertices());
   if (!truthPath.empty()) {
     t.truth = core::readPc2(truthPath);

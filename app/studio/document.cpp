@@ -160,7 +160,7 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
     to.fps = source.fps;
     doc =
         std::make_unique<Document>(std::move(rig), std::make_shared<const core::Take>(core::loadTake(source.take, to)));
-    if (!source.map.empty()) doc->map = core::readMarkerMap(source.map, doc->rig.numVertices());
+    if (!source.map.empty()) doc->map = core::readMarkerMap(source.map, doc->rig.numVertices(), &doc->rig.neutral);
     doc->fileMarkerVertices =
         core::resolveMarkerVertices(doc->take, source.map.empty() ? nullptr : &doc->map, doc->rig.numVertices());
     if (!source.truth.empty()) {

@@ -1,6 +1,8 @@
 #include "core/formats/marker_map.h"
 
+#include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "core/util/error.h"
 #include "core/util/text_file.h"
@@ -13,7 +15,13 @@ int MarkerMap::find(const std::string& marker) const {
   return -1;
 }
 
-MarkerMap readMarkerMap(const std::string& path, int numVertices) {
+std::pair<int, double> nearestVertex(const Eigen::MatrixXd& neutral, const Eigen::RowVector3d& point) {
+  Eigen::Index best = 0;
+  const double d2 = (neutral.rowwise() - point).rowwise().squaredNorm().minCoeff(&best);
+  return {static_cast<int>(best), std::sqrt(d2)};
+}
+
+MarkerMap readMarkerMap(const std::string& path, int numVertices, const Eigen::MatrixXd* neutral) {
   const std::string text = readTextFile(path, "marker map");
   std::istringstream in(text);
   std::string line;
@@ -30,18 +38,38 @@ MarkerMap readMarkerMap(const std::string& path, int numVertices) {
     if (!header) {
       header = true;
       if (f.size() >= 2 && toLower(f[0]) == "marker" && toLower(f[1]) == "vertex") continue;
-      throw Error(where + ": a marker map starts with the header 'marker,vertex'");
+      if (f.size() >= 4 && toLower(f[0]) == "marker" && toLower(f[1]) == "x" && toLower(f[2]) == "y" &&
+          toLower(f[3]) == "z") {
+        if (!neutral)
+          throw Error(where + ": a map by position (marker,x,y,z) needs the rig to snap to; give it with --rig");
+        map.byPosition = true;
+        continue;
+      }
+      throw Error(where + ": a marker map starts with the header 'marker,vertex' (or 'marker,x,y,z')");
     }
-    if (f.size() < 2) throw Error(where + ": expected 'marker,vertex'");
-    long v;
-    if (!parseInt(f[1], v)) throw Error(where + ": the vertex '" + f[1] + "' is not an integer");
-    if (v < 0 || v >= numVertices)
-      throw Error(where + ": vertex " + std::to_string(v) + " of marker '" + f[0] + "' is outside the rig (0.." +
-                  std::to_string(numVertices - 1) + ")");
+    int vertex = -1;
+    double distance = 0.0;
+    if (map.byPosition) {
+      if (f.size() < 4) throw Error(where + ": expected 'marker,x,y,z'");
+      Eigen::RowVector3d p;
+      for (int k = 0; k < 3; ++k)
+        if (!parseDouble(f[1 + k], p[k]) || !std::isfinite(p[k]))
+          throw Error(where + ": the coordinate '" + f[1 + k] + "' of marker '" + f[0] + "' is not a finite number");
+      std::tie(vertex, distance) = nearestVertex(*neutral, p);
+    } else {
+      if (f.size() < 2) throw Error(where + ": expected 'marker,vertex'");
+      long v;
+      if (!parseInt(f[1], v)) throw Error(where + ": the vertex '" + f[1] + "' is not an integer");
+      if (v < 0 || v >= numVertices)
+        throw Error(where + ": vertex " + std::to_string(v) + " of marker '" + f[0] + "' is outside the rig (0.." +
+                    std::to_string(numVertices - 1) + ")");
+      vertex = static_cast<int>(v);
+    }
     if (map.find(f[0]) >= 0) throw Error(where + ": marker '" + f[0] + "' is mapped twice");
     map.markers.push_back(f[0]);
-    map.vertices.push_back(static_cast<int>(v));
+    map.vertices.push_back(vertex);
     map.lines.push_back(lineNo);
+    map.snapDistance.push_back(distance);
   }
   if (map.markers.empty()) throw Error(path + ": the marker map is empty");
   return map;

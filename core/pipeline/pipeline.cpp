@@ -1,5 +1,6 @@
 #include "core/pipeline/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -9,6 +10,7 @@
 #include "core/formats/take_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/format.h"
 #include "core/util/limits.h"
 
 namespace blendmap::core {
@@ -116,7 +118,7 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   auto take = std::make_shared<const Take>(loadTake(job.takePath, takeOptions));
   const int nv = rig->numVertices();
   MarkerMap map;
-  if (!job.mapPath.empty()) map = readMarkerMap(job.mapPath, nv);
+  if (!job.mapPath.empty()) map = readMarkerMap(job.mapPath, nv, &rig->neutral);
   std::vector<int> vertices = resolveMarkerVertices(*take, job.mapPath.empty() ? nullptr : &map, nv);
   std::vector<Eigen::MatrixXd> truth;
   if (!job.truthPath.empty()) {
@@ -159,6 +161,17 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
     result.report = reportJson(retargeter, result.solution, result.evaluation, result.timings);
   }
   result.summary = summaryText(retargeter, result.solution, result.evaluation, result.timings);
+  if (map.byPosition && !map.markers.empty()) {
+    // Which markers snapped how far, so a point off the surface (a map for another face) is seen at once.
+    std::vector<double> d = map.snapDistance;
+    const auto worst = std::max_element(d.begin(), d.end());
+    const std::string worstMarker = map.markers[static_cast<size_t>(worst - d.begin())];
+    const double largest = *worst;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    result.summary += "  map     " + std::to_string(map.markers.size()) + " markers by position, snapped to the " +
+                      "nearest vertex: median " + fmt("%.3g", d[d.size() / 2]) + ", largest " + fmt("%.3g", largest) +
+                      " rig units (" + worstMarker + ")\n";
+  }
   progress(1.0, "done");
   return result;
 }
