@@ -19,19 +19,21 @@
 namespace blendmap::core {
 namespace {
 
-int addFloats(tinygltf::Model& m, const std::vector<float>& values, int type, size_t count) {
+// Appends `values` to buffer 0 as a view of their own (4-byte aligned) and an accessor over it.
+template <class T>
+int addAccessor(tinygltf::Model& m, const std::vector<T>& values, int componentType, int type, size_t count) {
   auto& b = m.buffers[0].data;
   while (b.size() % 4) b.push_back(0);
   tinygltf::BufferView v;
   v.buffer = 0;
   v.byteOffset = b.size();
-  v.byteLength = values.size() * 4;
+  v.byteLength = values.size() * sizeof(T);
   b.resize(b.size() + v.byteLength);
   std::memcpy(b.data() + v.byteOffset, values.data(), v.byteLength);
   m.bufferViews.push_back(v);
   tinygltf::Accessor a;
   a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.componentType = componentType;
   a.type = type;
   a.count = count;
   if (type == TINYGLTF_TYPE_VEC3) {  // glTF requires min/max on POSITION
@@ -42,23 +44,12 @@ int addFloats(tinygltf::Model& m, const std::vector<float>& values, int type, si
   return static_cast<int>(m.accessors.size()) - 1;
 }
 
+int addFloats(tinygltf::Model& m, const std::vector<float>& values, int type, size_t count) {
+  return addAccessor(m, values, TINYGLTF_COMPONENT_TYPE_FLOAT, type, count);
+}
+
 int addIndices(tinygltf::Model& m, const std::vector<uint16_t>& idx) {
-  auto& b = m.buffers[0].data;
-  while (b.size() % 4) b.push_back(0);
-  tinygltf::BufferView v;
-  v.buffer = 0;
-  v.byteOffset = b.size();
-  v.byteLength = idx.size() * 2;
-  b.resize(b.size() + v.byteLength);
-  std::memcpy(b.data() + v.byteOffset, idx.data(), v.byteLength);
-  m.bufferViews.push_back(v);
-  tinygltf::Accessor a;
-  a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-  a.type = TINYGLTF_TYPE_SCALAR;
-  a.count = idx.size();
-  m.accessors.push_back(a);
-  return static_cast<int>(m.accessors.size()) - 1;
+  return addAccessor(m, idx, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, idx.size());
 }
 
 // Primitive A: a quad (vertices 0-3) as two triangles. Primitive B: a triangle (4-6) whose vertex 4 repeats A's

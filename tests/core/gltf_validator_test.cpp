@@ -22,8 +22,9 @@ class GltfValidator : public ::testing::Test {
       return;
     }
     dir = new test::TempDir("blendmap-gltf-validator");
-    const auto r = runCommand("cd '" + dir->str() +
-                              "' && npm install --no-audit --no-fund --no-save --loglevel=error gltf-validator@2.0.0-dev.3.10 2>&1");
+    const auto r = runCommand(
+        "cd '" + dir->str() +
+        "' && npm install --no-audit --no-fund --no-save --loglevel=error gltf-validator@2.0.0-dev.3.10 2>&1");
     if (r.exitCode != 0) skip = "npm could not install gltf-validator from the registry:\n" + r.output;
   }
   static void TearDownTestSuite() {
@@ -40,18 +41,22 @@ class GltfValidator : public ::testing::Test {
     EXPECT_EQ(r.exitCode, 0) << r.output;
     return core::Json::parse(r.output, "gltf-validator's report");
   }
+  // Retargets the tiny take (`frames` frames) in `work` with --export glb and returns the .glb's path.
+  static std::string exportGlb(const test::TempDir& work, int frames) {
+    const std::string rig = test::writeTinyRig(work.str("rig"));
+    const std::string take = test::writeTinyTake(work.str("take.csv"), frames);
+    auto r = runCli("retarget --rig '" + rig + "' --take '" + take + "' --export glb --rig-unit cm --out '" +
+                    work.str("out") + "' --quiet");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    return work.str("out/result.glb");
+  }
   static inline test::TempDir* dir = nullptr;
   static inline std::string skip;
 };
 
 TEST_F(GltfValidator, OurGlbExportHasNoErrors) {
   test::TempDir work("blendmap-gltf-valid");
-  const std::string rig = test::writeTinyRig(work.str("rig"));
-  const std::string take = test::writeTinyTake(work.str("take.csv"), 30);
-  auto r = runCli("retarget --rig '" + rig + "' --take '" + take + "' --export glb --rig-unit cm --out '" +
-                  work.str("out") + "' --quiet");
-  ASSERT_EQ(r.exitCode, 0) << r.output;
-  const core::Json report = validate(work.str("out/result.glb"));
+  const core::Json report = validate(exportGlb(work, 30));
   std::string messages;
   for (const auto& m : report.find("messages")->asArray()) messages += m.asString() + "\n";
   EXPECT_EQ(report.find("numErrors")->asNumber(), 0) << messages;
@@ -66,12 +71,7 @@ TEST_F(GltfValidator, TheValidatorCatchesABrokenFile) {
   // The oracle is only as good as its ability to fail: a .glb with a component type glTF does not have (5126, FLOAT,
   // made 5127; same length, so the container stays well formed) must not pass.
   test::TempDir work("blendmap-gltf-broken");
-  const std::string rig = test::writeTinyRig(work.str("rig"));
-  const std::string take = test::writeTinyTake(work.str("take.csv"), 10);
-  auto r = runCli("retarget --rig '" + rig + "' --take '" + take + "' --export glb --rig-unit cm --out '" +
-                  work.str("out") + "' --quiet");
-  ASSERT_EQ(r.exitCode, 0) << r.output;
-  std::string bytes = test::slurp(work.str("out/result.glb"));
+  std::string bytes = test::slurp(exportGlb(work, 10));
   const size_t at = bytes.find("5126");
   ASSERT_NE(at, std::string::npos);
   bytes[at + 3] = '7';
