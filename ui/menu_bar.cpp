@@ -54,7 +54,7 @@ void menuBar(StudioUi& ui) {
     if (ImGui::MenuItem("Save marker map...", nullptr, false, m.hasDocument && !m.mapEditor.rebuilding))
       openBrowser(b, BrowsePurpose::SaveMap, m.mapEditor.mapPath);
     if (ImGui::BeginMenu("Export", m.hasDocument)) {
-      if (ImGui::MenuItem("BP result (labels, curves, mesh cache, report)..."))
+      if (ImGui::MenuItem("BP result (results + .glb, Live Link CSV, Maya .anim)..."))
         openBrowser(b, BrowsePurpose::ExportBp, start);
       if (ImGui::MenuItem("Baseline result (independent)...")) openBrowser(b, BrowsePurpose::ExportBaseline, start);
       if (ImGui::MenuItem("Viewport PNG...")) openBrowser(b, BrowsePurpose::ExportPng, start);

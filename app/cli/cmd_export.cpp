@@ -32,12 +32,12 @@ int runExport(const std::vector<std::string>& args) {
               "[--rig-unit cm|mm|m]\n"
               "                       [--channel-map map.json] [--anim-node blendShape1]");
   std::string from, rigPath, format, out;
-  ExportSettings settings;
+  core::DccExportSettings settings;
   bool quiet = false;
   add(a, TextOption{"from", "DIR", "output folder of `blendmap retarget --out` (curves.csv, mesh.pc2, report.json)"},
       from);
   add(a, TextOption{"rig", "PATH", "the rig folder or rig.json the take was retargeted on"}, rigPath);
-  add(a, ChoiceOption{"format", "", exportFormats(), "what to write"}, format);
+  add(a, ChoiceOption{"format", "", core::dccExportFormats(), "what to write"}, format);
   add(a, TextOption{"out", "PATH", "output file"}, out);
   declareExportSettings(a, settings);
   add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
@@ -46,8 +46,7 @@ int runExport(const std::vector<std::string>& args) {
   const auto t0 = std::chrono::steady_clock::now();
   const core::RetargetFolder folder = core::readRetargetFolder(from);  // a wrong folder fails before the rig loads
   const core::Rig rig = core::loadRig(rigPath);
-  settings.quiet = quiet;
-  const std::string what = exportRetargetFolder(folder, rig, format, out, settings);
+  const std::string what = core::exportRetargetFolder(folder, rig, format, out, settings);
   if (!quiet)
     std::printf("blendmap export: wrote %s (%s) in %.0f ms\n", out.c_str(), what.c_str(),
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

@@ -35,7 +35,7 @@ int runRetarget(const std::vector<std::string>& args) {
   add(a, TextOption{"out", "DIR", "output folder (created; existing files of the same names are replaced)"},
       job.outDir);
   std::string exports;
-  ExportSettings exportSettings;
+  core::DccExportSettings exportSettings;
   add(a,
       TextOption{"export", "LIST",
                  "also write DCC files beside the results: comma-separated glb, anim, livelink, mdd (as `blendmap "
@@ -51,7 +51,7 @@ int runRetarget(const std::vector<std::string>& args) {
   std::vector<std::string> formats;
   for (const std::string& f : core::splitFields(exports)) {
     if (f.empty()) continue;
-    const auto& known = exportFormats();
+    const auto& known = core::dccExportFormats();
     if (std::find(known.begin(), known.end(), f) == known.end())
       throw UsageError("--export: unknown format '" + f + "' (use glb, anim, livelink, mdd)");
     if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
@@ -65,10 +65,9 @@ int runRetarget(const std::vector<std::string>& args) {
     // The results are in place; each export is written atomically beside them (a failed one leaves them intact).
     const core::RetargetFolder folder = core::readRetargetFolder(job.outDir);
     const core::Rig rig = core::loadRig(job.rigPath);
-    exportSettings.quiet = quiet;
     for (const std::string& f : formats) {
-      const std::string path = job.outDir + "/" + exportFileName(f);
-      const std::string what = exportRetargetFolder(folder, rig, f, path, exportSettings);
+      const std::string path = job.outDir + "/" + core::dccExportFileName(f);
+      const std::string what = core::exportRetargetFolder(folder, rig, f, path, exportSettings);
       if (!quiet) std::cout << "  exported            " << path << " (" << what << ")\n";
     }
   }

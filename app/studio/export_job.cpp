@@ -1,5 +1,6 @@
 #include "app/studio/export_job.h"
 
+#include "core/export/dcc_export.h"
 #include "core/formats/pc2.h"
 #include "core/pipeline/evaluation.h"
 #include "core/pipeline/retarget_outputs.h"
@@ -8,9 +9,9 @@
 
 namespace blendmap::studio {
 
-void writeOutputs(const core::Retargeter& r, const core::TakeSolution& solution,
-                  const std::vector<Eigen::MatrixXd>* truth, const std::string& folder,
-                  const std::function<bool(double)>& progress) {
+std::string writeOutputs(const core::Retargeter& r, const core::TakeSolution& solution,
+                         const std::vector<Eigen::MatrixXd>* truth, const std::string& folder,
+                         const std::function<bool(double)>& progress) {
   if (static_cast<int>(solution.frames.size()) != r.numFrames()) throw core::Error("the take is not fully solved");
   core::OutputStaging stage(folder);
   core::Evaluation ev;
@@ -35,7 +36,25 @@ void writeOutputs(const core::Retargeter& r, const core::TakeSolution& solution,
   stage.write("curves.csv", core::curvesCsvText(r, ev.curves));
   stage.write("report.json", core::reportJson(r, solution, ev, t).dump());
   stage.commit();
+  // The DCC files beside them, as `blendmap retarget --export glb,anim,livelink` writes them (the MDD would repeat
+  // mesh.pc2's hundreds of MB; `blendmap export --format mdd` makes it). A take at a rate Maya has no name for gets
+  // no .anim, and the note says why.
+  std::string notes;
+  const core::RetargetFolder written = core::readRetargetFolder(folder);
+  const std::vector<std::string> formats = {"glb", "livelink", "anim"};
+  for (size_t i = 0; i < formats.size(); ++i) {
+    const std::string path = folder + "/" + core::dccExportFileName(formats[i]);
+    try {
+      core::exportRetargetFolder(written, r.rig(), formats[i], path);
+      notes += (notes.empty() ? "" : ", ") + core::dccExportFileName(formats[i]);
+    } catch (const core::Error& e) {
+      if (formats[i] != "anim") throw;
+      notes += std::string(notes.empty() ? "" : ", ") + "no .anim (" + e.what() + ")";
+    }
+    if (progress && !progress(0.95 + 0.05 * static_cast<double>(i + 1) / formats.size())) throw core::Cancelled();
+  }
   if (progress) progress(1.0);
+  return notes;
 }
 
 ExportJob::~ExportJob() {
@@ -54,15 +73,18 @@ void ExportJob::start(const core::Retargeter& r, core::TakeSolution solution, co
   {
     std::lock_guard<std::mutex> lock(mutex_);
     error_.clear();
+    notes_.clear();
     folder_ = folder;
   }
   thread_ = std::thread([this, &r, truth, folder] {
     std::string error;
     try {
-      writeOutputs(r, solution_, truth, folder, [this](double x) {
+      const std::string notes = writeOutputs(r, solution_, truth, folder, [this](double x) {
         progress_ = x;
         return !cancel_.load();
       });
+      std::lock_guard<std::mutex> lock(mutex_);
+      notes_ = notes;
     } catch (const core::Cancelled&) {
       error = "export cancelled; " + folder + " was left as it was";
     } catch (const std::exception& e) {
@@ -75,12 +97,13 @@ void ExportJob::start(const core::Retargeter& r, core::TakeSolution solution, co
   });
 }
 
-bool ExportJob::finished(std::string& error, std::string& folder) {
+bool ExportJob::finished(std::string& error, std::string& folder, std::string* notes) {
   if (!done_.load()) return false;
   wait();
   std::lock_guard<std::mutex> lock(mutex_);
   error = error_;
   folder = folder_;
+  if (notes) *notes = notes_;
   done_ = false;
   return true;
 }

@@ -398,13 +398,13 @@ void StudioApp::updateMapModel() {
 }
 
 void StudioApp::pollExport() {
-  std::string err, folder;
+  std::string err, folder, notes;
   model_.exporting = export_.running() || exportQueued_.has_value();
   model_.exportProgress = export_.progress();
-  if (export_.finished(err, folder)) {
+  if (export_.finished(err, folder, &notes)) {
     model_.exporting = false;
     if (err.empty())
-      model_.statusLine = "exported to " + folder;
+      model_.statusLine = "exported to " + folder + (notes.empty() ? "" : " with " + notes);
     else
       error("Export failed: " + err);
   }
