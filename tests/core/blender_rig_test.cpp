@@ -17,6 +17,7 @@
 #include "core/formats/rig_io.h"
 #include "core/util/format.h"
 #include "core/util/json.h"
+#include "support/rig_compare.h"
 #include "support/test_support.h"
 #include "support/tiny_rig.h"
 
@@ -96,14 +97,7 @@ TEST(BlenderRig, BlendersGlbExportsLoadAsTheObjRigAndRetargetTheSame) {
     EXPECT_EQ(rig.poseNames, obj.poseNames);
     EXPECT_EQ(rig.numVertices(), obj.numVertices()) << rig.weldedVertices << " welded";
     if (shading == "flat") EXPECT_GT(rig.weldedVertices, 0) << "flat shading splits vertices per face";
-    double worst = 0;
-    for (int v = 0; v < obj.numVertices(); ++v) {
-      Eigen::Index best = 0;
-      (rig.neutral.rowwise() - obj.neutral.row(v)).rowwise().squaredNorm().minCoeff(&best);
-      worst = std::max(worst, (rig.neutral.row(best) - obj.neutral.row(v)).norm());
-      for (int p = 0; p < obj.numPoses(); ++p)
-        worst = std::max(worst, (rig.deltas[p].row(best) - obj.deltas[p].row(v)).norm());
-    }
+    const double worst = test::worstNearestVertexMismatch(obj, rig);
     EXPECT_LT(worst, 1e-5 * obj.diagonal()) << "positions and axes survive Blender's export";
     const std::string out = dir.str("out-" + shading);
     r = runCli("retarget --rig '" + glb + "' --take '" + dir.str("take.csv") + "' --map '" +

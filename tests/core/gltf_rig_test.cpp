@@ -13,6 +13,7 @@
 
 #include "core/formats/rig_io.h"
 #include "core/formats/rig_weld.h"
+#include "support/rig_compare.h"
 #include "support/test_support.h"
 #include "support/tiny_rig.h"
 
@@ -168,14 +169,7 @@ TEST(GltfRig, OurGlbExportReadsBackAsTheRig) {
   ASSERT_EQ(glb.poseNames, obj.poseNames);
   ASSERT_EQ(glb.numVertices(), obj.numVertices()) << "after the weld, the OBJ rig's vertices";
   // Same points (float32 in the file), whatever order the exporter chose: match each OBJ vertex to its nearest.
-  double worst = 0;
-  for (int v = 0; v < obj.numVertices(); ++v) {
-    Eigen::Index best = 0;
-    (glb.neutral.rowwise() - obj.neutral.row(v)).rowwise().squaredNorm().minCoeff(&best);
-    worst = std::max(worst, (glb.neutral.row(best) - obj.neutral.row(v)).norm());
-    for (int p = 0; p < obj.numPoses(); ++p)
-      worst = std::max(worst, (glb.deltas[p].row(best) - obj.deltas[p].row(v)).norm());
-  }
+  const double worst = test::worstNearestVertexMismatch(obj, glb);
   EXPECT_LT(worst, 1e-5 * obj.diagonal());
   // And a take retargets on it as on the OBJ folder.
   r = test::runCli("retarget --rig '" + dir.str("rig.glb") + "' --take '" + take + "' --out '" + dir.str("out-glb") +
