@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libopenmesh-dev libcli11-dev
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0 libepoxy-dev
   libtinygltf-dev  # glTF export (issue 12): Debian ships it as a shared library (TinyGLTF::TinyGLTF)
+  libassimp-dev    # FBX rigs (issue 12): blend shapes as assimp anim meshes
   libgtest-dev libbenchmark-dev
   blender python3-numpy  # tests/core/blender_import_test.cpp imports our .glb with Blender's glTF add-on
   xvfb xauth ccache

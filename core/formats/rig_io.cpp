@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "core/formats/fbx_rig.h"
 #include "core/formats/gltf_rig.h"
 #include "core/formats/obj_mesh.h"
 #include "core/mesh/polygon_mesh.h"
@@ -96,10 +97,12 @@ RigFiles filesFromManifest(const std::string& manifest) {
 Rig loadRig(const std::string& path, const RigLoadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": rig not found (give a folder of OBJs, a rig.json or a .glb)");
-  if (isGltfPath(path) && !fs::is_directory(path, ec)) {
-    requireRegularFile(path, "glTF rig");
-    checkMemoryLimit(8.0 * static_cast<double>(fs::file_size(path, ec)), options.limits, path, "the glTF rig");
-    Rig rig = loadGltfRig(path);
+  if ((isGltfPath(path) || isFbxPath(path)) && !fs::is_directory(path, ec)) {
+    const bool gltf = isGltfPath(path);
+    requireRegularFile(path, gltf ? "glTF rig" : "FBX rig");
+    checkMemoryLimit(8.0 * static_cast<double>(fs::file_size(path, ec)), options.limits, path,
+                     gltf ? "the glTF rig" : "the FBX rig");
+    Rig rig = gltf ? loadGltfRig(path) : loadFbxRig(path);
     rig.meshDefects = PolygonMesh(rig.neutral, rig.faceOffsets, rig.faceIndices).defects();
     return rig;
   }

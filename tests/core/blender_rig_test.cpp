@@ -128,5 +128,39 @@ TEST(BlenderRig, BlendersGlbExportsLoadAsTheObjRigAndRetargetTheSame) {
   }
 }
 
+// The same rig through Blender's FBX exporter: blend shapes as assimp anim meshes. Blender's default FBX export is in
+// centimetres (1 Blender unit = 1 m = 100 cm, baked into the node's scale), so the rig arrives 100x the OBJ's; the
+// geometry must otherwise be the OBJ rig's, and a take in the OBJ's units must retarget on it (alignment's
+// similarity takes the scale).
+TEST(BlenderRig, BlendersFbxExportsLoadAsTheObjRigInCentimetres) {
+  if (runCommand("command -v blender >/dev/null 2>&1").exitCode != 0)
+    GTEST_SKIP() << "blender is not installed (apt-get install blender python3-numpy, or scripts/install-deps.sh)";
+  test::TempDir dir{"blendmap-blender-fbx"};
+  const std::string objRig = test::writeTinyRig(dir.str("rig"));
+  const core::Rig obj = core::loadRig(objRig);
+  const std::string take = test::writeTinyTake(dir.str("take.csv"), 20);
+  const std::string script = test::sourceDir() + "/tests/support/blender/make_rig.py";
+  for (const std::string shading : {"smooth", "flat"}) {
+    SCOPED_TRACE(shading);
+    const std::string fbx = dir.str("face_" + shading + ".fbx");
+    auto r = runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + script + "' -- '" + objRig +
+                        "' '" + fbx + "' " + shading + " 2>&1");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    core::Rig rig = core::loadRig(fbx);
+    EXPECT_EQ(rig.poseNames, obj.poseNames);
+    EXPECT_EQ(rig.numVertices(), obj.numVertices()) << rig.weldedVertices << " welded";
+    rig.neutral /= 100.0;
+    for (Eigen::MatrixXd& d : rig.deltas) d /= 100.0;
+    EXPECT_LT(test::worstNearestVertexMismatch(obj, rig), 1e-5 * obj.diagonal()) << "the OBJ rig, in centimetres";
+    // The tiny take's markers are v<index> of the OBJ rig; FBX vertex order is the exporter's, so this only checks
+    // that a take runs on an FBX rig end to end (the scale is the similarity's).
+    r = runCli("retarget --rig '" + fbx + "' --take '" + take + "' --out '" + dir.str("out-" + shading) + "'");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("align   scale 100"), std::string::npos) << r.output;
+  }
+  const std::string junk = dir.write("junk.fbx", "; not an FBX file\n");
+  EXPECT_NE(test::errorOf([&] { core::loadRig(junk); }).find("junk.fbx: not a readable FBX file"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace blendmap

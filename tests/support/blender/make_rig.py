@@ -3,7 +3,7 @@
 # Makes a rig the way a user's Blender would: one mesh object from the folder's neutral OBJ (the file whose name
 # contains "neutral"), a shape key per other OBJ (named by its stem), OBJ's +Y up turned into Blender's +Z up as the
 # OBJ importer does, smooth or flat shading, then Blender's own glTF exporter writes a .glb with the shape keys as
-# morph targets. The OBJs are parsed here (v and f lines) so the vertex order is the file's.
+# morph targets (or, for an <out> ending in .fbx, its FBX exporter writes them as blend shapes). The OBJs are parsed here (v and f lines) so the vertex order is the file's.
 import os
 import sys
 
@@ -52,6 +52,10 @@ for pose in poses:
     key = obj.shape_key_add(name=os.path.splitext(pose)[0])
     for i, co in enumerate(pv):
         key.data[i].co = co
-bpy.ops.export_scene.gltf(filepath=out, export_format="GLB", export_morph=True, export_morph_normal=False,
-                          export_yup=True, export_animations=False)
+if out.lower().endswith(".fbx"):
+    # Blender's FBX exporter with its defaults (shape keys become BlendShape channels).
+    bpy.ops.export_scene.fbx(filepath=out, use_selection=False, object_types={"MESH"}, bake_anim=False)
+else:
+    bpy.ops.export_scene.gltf(filepath=out, export_format="GLB", export_morph=True, export_morph_normal=False,
+                              export_yup=True, export_animations=False)
 print("make_rig.py: wrote %s (%d vertices, %d shape keys, %s)" % (out, len(verts), len(poses), shading))
