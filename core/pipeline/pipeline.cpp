@@ -58,7 +58,7 @@ std::vector<int> holdoutMarkers(int numMarkers, int k) {
 
 Evaluation writeRetargetOutputs(const Retargeter& r, const TakeSolution& solution,
                                 const std::vector<Eigen::MatrixXd>* truth, const std::string& outDir,
-                                ReportTimings& timings, Json* reportOut) {
+                                ReportTimings& timings, Json* reportOut, const Json* extra) {
   OutputStaging stage(outDir);
   Evaluation ev;
   stage.write("mesh.pc2", [&](std::ostream& o) {
@@ -74,6 +74,8 @@ Evaluation writeRetargetOutputs(const Retargeter& r, const TakeSolution& solutio
   stage.write("labels.csv", labelsCsvText(r, solution));
   stage.write("curves.csv", curvesCsvText(r, ev.curves));
   Json report = reportJson(r, solution, ev, timings);
+  if (extra)
+    for (const auto& [key, value] : extra->asObject()) report.set(key, value);
   stage.write("report.json", report.dump());
   stage.commit();
   if (reportOut) *reportOut = std::move(report);
@@ -149,28 +151,42 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   result.timings.solveMs = result.solution.solveMs;
 
   progress(0.85, "writing");
+  // The marker map as report.json states it: which file, and for a map by position how far markers snapped.
+  Json extra = Json::object();
+  if (!job.mapPath.empty()) {
+    Json m = Json::object();
+    m.set("source", map.source);
+    m.set("markers", map.markers.size());
+    m.set("by_position", map.byPosition);
+    if (map.byPosition && !map.snapDistance.empty()) {
+      std::vector<double> d = map.snapDistance;
+      const auto worst = std::max_element(d.begin(), d.end());
+      m.set("snap_distance_max", *worst);
+      m.set("snap_distance_max_marker", map.markers[static_cast<size_t>(worst - d.begin())]);
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+      m.set("snap_distance_median", d[d.size() / 2]);
+    }
+    extra.set("map", m);
+  }
   if (!job.outDir.empty()) {
     result.timings.totalMs = msSince(tStart);
     result.evaluation = writeRetargetOutputs(retargeter, result.solution, truth.empty() ? nullptr : &truth, job.outDir,
-                                             result.timings, &result.report);
+                                             result.timings, &result.report, &extra);
     result.written = {"labels.csv", "curves.csv", "mesh.pc2", "report.json"};
   } else {
     result.evaluation = evaluate(retargeter, result.solution, truth.empty() ? nullptr : &truth);
     result.timings.blendMs = result.evaluation.blendMs;
     result.timings.totalMs = msSince(tStart);
     result.report = reportJson(retargeter, result.solution, result.evaluation, result.timings);
+    for (const auto& [key, value] : extra.asObject()) result.report.set(key, value);
   }
   result.summary = summaryText(retargeter, result.solution, result.evaluation, result.timings);
-  if (map.byPosition && !map.markers.empty()) {
+  if (const Json* m = extra.find("map"); m && m->find("snap_distance_max")) {
     // Which markers snapped how far, so a point off the surface (a map for another face) is seen at once.
-    std::vector<double> d = map.snapDistance;
-    const auto worst = std::max_element(d.begin(), d.end());
-    const std::string worstMarker = map.markers[static_cast<size_t>(worst - d.begin())];
-    const double largest = *worst;
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
     result.summary += "  map     " + std::to_string(map.markers.size()) + " markers by position, snapped to the " +
-                      "nearest vertex: median " + fmt("%.3g", d[d.size() / 2]) + ", largest " + fmt("%.3g", largest) +
-                      " rig units (" + worstMarker + ")\n";
+                      "nearest vertex: median " + fmt("%.3g", m->find("snap_distance_median")->asNumber()) +
+                      ", largest " + fmt("%.3g", m->find("snap_distance_max")->asNumber()) + " rig units (" +
+                      m->find("snap_distance_max_marker")->asString() + ")\n";
   }
   progress(1.0, "done");
   return result;

@@ -47,10 +47,11 @@ struct RetargetResult {
 RetargetResult runRetargetJob(const RetargetJob& job);
 
 /// Writes labels.csv, curves.csv, mesh.pc2 and report.json for a solved take, atomically, into outDir.
-/// Returns the evaluation (metrics and curves) computed on the way. `timings` gets blendMs filled in.
+/// Returns the evaluation (metrics and curves) computed on the way. `timings` gets blendMs filled in. The members of
+/// `extra` (an object, e.g. the marker map's "map") are added to report.json's top level.
 Evaluation writeRetargetOutputs(const Retargeter& r, const TakeSolution& solution,
                                 const std::vector<Eigen::MatrixXd>* truth, const std::string& outDir,
-                                ReportTimings& timings, Json* reportOut = nullptr);
+                                ReportTimings& timings, Json* reportOut = nullptr, const Json* extra = nullptr);
 
 /// Marker indices hidden by `holdout` K (every K-th marker, 1-based).
 std::vector<int> holdoutMarkers(int numMarkers, int k);

@@ -9,6 +9,7 @@
 #include "core/formats/marker_map.h"
 #include "core/formats/rig_io.h"
 #include "core/util/format.h"
+#include "core/util/json.h"
 #include "support/test_support.h"
 #include "support/tiny_rig.h"
 
@@ -79,6 +80,13 @@ TEST(MarkerMapByPosition, ARetargetWithAPositionMapEqualsOneWithTheVertexMap) {
   EXPECT_NE(r.output.find("markers by position, snapped to the nearest vertex: median 0, largest 0"), std::string::npos)
       << r.output;
   EXPECT_EQ(test::slurp(dir.str("a/labels.csv")), test::slurp(dir.str("b/labels.csv")));
+  // report.json states the map and, by position, how far markers snapped.
+  const Json a = Json::parseFile(dir.str("a/report.json")), b = Json::parseFile(dir.str("b/report.json"));
+  EXPECT_FALSE(a.find("map")->find("by_position")->asBool());
+  EXPECT_EQ(a.find("map")->find("source")->asString(), dir.str("vertex.csv"));
+  EXPECT_TRUE(b.find("map")->find("by_position")->asBool());
+  EXPECT_EQ(b.find("map")->find("snap_distance_max")->asNumber(), 0.0);
+  EXPECT_EQ(b.find("map")->find("markers")->asNumber(), 25);
 }
 
 TEST(MapConvert, CarriesAMapOntoAnotherExportOfTheFaceByPosition) {
