@@ -54,7 +54,7 @@ const unsigned char* element(const tinygltf::Model& m, int viewIndex, size_t byt
   const auto& data = m.buffers[v.buffer].data;
   const size_t stride = v.byteStride ? v.byteStride : elementBytes;
   const size_t at = v.byteOffset + byteOffset + i * stride;
-  if (at + elementBytes > data.size() || at + elementBytes > v.byteOffset + v.byteLength + byteOffset)
+  if (at + elementBytes > data.size() || at + elementBytes > v.byteOffset + v.byteLength)
     throw Error(where + ": an accessor reads past the end of its buffer (truncated file?)");
   return data.data() + at;
 }

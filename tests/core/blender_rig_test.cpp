@@ -27,6 +27,19 @@ namespace {
 using test::runCli;
 using test::runCommand;
 
+const char* const kNoBlender =
+    "blender is not installed (apt-get install blender python3-numpy, or scripts/install-deps.sh)";
+
+bool haveBlender() {
+  return runCommand("command -v blender >/dev/null 2>&1").exitCode == 0;
+}
+
+// Blender makes `out` (.glb or .fbx) from the OBJ rig folder with tests/support/blender/make_rig.py.
+test::CommandResult makeBlenderRig(const std::string& objRig, const std::string& out, const std::string& shading) {
+  return runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + test::sourceDir() +
+                    "/tests/support/blender/make_rig.py' -- '" + objRig + "' '" + out + "' " + shading + " 2>&1");
+}
+
 // labels.csv rows as (frame, marker, pose_a, pose_b): the vertex column dropped (the .glb's vertex order is
 // Blender's).
 struct Labels {
@@ -49,8 +62,7 @@ Labels readLabels(const std::string& path) {
 }
 
 TEST(BlenderRig, BlendersGlbExportsLoadAsTheObjRigAndRetargetTheSame) {
-  if (runCommand("command -v blender >/dev/null 2>&1").exitCode != 0)
-    GTEST_SKIP() << "blender is not installed (apt-get install blender python3-numpy, or scripts/install-deps.sh)";
+  if (!haveBlender()) GTEST_SKIP() << kNoBlender;
   test::TempDir dir{"blendmap-blender-rig"};
   const std::string objRig = test::writeTinyRig(dir.str("rig"));
   const core::Rig obj = core::loadRig(objRig);
@@ -86,12 +98,10 @@ TEST(BlenderRig, BlendersGlbExportsLoadAsTheObjRigAndRetargetTheSame) {
   const Labels ours = readLabels(dir.str("out-ours/labels.csv"));
   ASSERT_FALSE(ours.sets.empty());
 
-  const std::string script = test::sourceDir() + "/tests/support/blender/make_rig.py";
   for (const std::string shading : {"smooth", "flat"}) {
     SCOPED_TRACE(shading);
     const std::string glb = dir.str("face_" + shading + ".glb");
-    r = runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + script + "' -- '" + objRig + "' '" +
-                   glb + "' " + shading + " 2>&1");
+    r = makeBlenderRig(objRig, glb, shading);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const core::Rig rig = core::loadRig(glb);
     EXPECT_EQ(rig.poseNames, obj.poseNames);
@@ -133,18 +143,15 @@ TEST(BlenderRig, BlendersGlbExportsLoadAsTheObjRigAndRetargetTheSame) {
 // geometry must otherwise be the OBJ rig's, and a take in the OBJ's units must retarget on it (alignment's
 // similarity takes the scale).
 TEST(BlenderRig, BlendersFbxExportsLoadAsTheObjRigInCentimetres) {
-  if (runCommand("command -v blender >/dev/null 2>&1").exitCode != 0)
-    GTEST_SKIP() << "blender is not installed (apt-get install blender python3-numpy, or scripts/install-deps.sh)";
+  if (!haveBlender()) GTEST_SKIP() << kNoBlender;
   test::TempDir dir{"blendmap-blender-fbx"};
   const std::string objRig = test::writeTinyRig(dir.str("rig"));
   const core::Rig obj = core::loadRig(objRig);
   const std::string take = test::writeTinyTake(dir.str("take.csv"), 20);
-  const std::string script = test::sourceDir() + "/tests/support/blender/make_rig.py";
   for (const std::string shading : {"smooth", "flat"}) {
     SCOPED_TRACE(shading);
     const std::string fbx = dir.str("face_" + shading + ".fbx");
-    auto r = runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + script + "' -- '" + objRig +
-                        "' '" + fbx + "' " + shading + " 2>&1");
+    auto r = makeBlenderRig(objRig, fbx, shading);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     core::Rig rig = core::loadRig(fbx);
     EXPECT_EQ(rig.poseNames, obj.poseNames);
