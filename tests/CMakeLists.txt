@@ -5,7 +5,8 @@ include(GoogleTest)
 add_library(blendmap_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/tiny_rig.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/c3d_writer.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/support/maya_scenes.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/maya_scenes.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/glb_playback.cpp)
 target_include_directories(blendmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blendmap_test_support PUBLIC blendmap::core)
 # Tests find the real data and the built CLI through these.

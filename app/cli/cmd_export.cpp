@@ -25,12 +25,13 @@ int runExport(const std::vector<std::string>& args) {
       "big-endian MDD point cache (rig units) for Houdini and Blender. livelink: curves.csv as a Live Link Face CSV\n"
       "for Unreal (the 52 ARKit channels from the rig's poses by --channel-map or the built-in map for ARKit and\n"
       "ICT-style _L/_R names; head and eye rotations 0). anim: curves.csv as Maya .anim curves for a blendShape\n"
-      "node (--anim-node) whose targets are the rig's pose names.",
+      "node (--anim-node) whose targets are the rig's pose names. --split (glb): the local mapping as split shapes\n"
+      "instead of the rig's poses: by features (exact: plays back as mesh.pc2) or by regions (re-fitted weights).",
       "blendmap export");
   setSynopsis(a,
               "blendmap export --from <retarget out dir> --rig <rig> --format glb|mdd|livelink|anim --out <file> "
               "[--rig-unit cm|mm|m]\n"
-              "                       [--channel-map map.json] [--anim-node blendShape1]");
+              "                       [--channel-map map.json] [--anim-node blendShape1] [--split features|regions:K]");
   std::string from, rigPath, format, out;
   core::DccExportSettings settings;
   bool quiet = false;

@@ -7,6 +7,7 @@
 #include "app/cli/solve_options.h"
 #include "app/options/command_line.h"
 #include "core/export/retarget_folder.h"
+#include "core/export/split_shapes.h"
 #include "core/formats/rig_io.h"
 #include "core/pipeline/pipeline.h"
 #include "core/util/text_file.h"
@@ -56,6 +57,11 @@ int runRetarget(const std::vector<std::string>& args) {
       throw UsageError("--export: unknown format '" + f + "' (use glb, anim, livelink, mdd)");
     if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
   }
+  if (!exportSettings.split.empty()) {
+    core::parseSplitSpec(exportSettings.split);  // a typo fails before the solve
+    if (std::find(formats.begin(), formats.end(), "glb") == formats.end())
+      throw UsageError("--split shapes go into the glb: add glb to --export");
+  }
   core::RetargetResult r = core::runRetargetJob(job);
   if (!quiet) {
     std::cout << r.summary;
@@ -67,7 +73,9 @@ int runRetarget(const std::vector<std::string>& args) {
     const core::Rig rig = core::loadRig(job.rigPath);
     for (const std::string& f : formats) {
       const std::string path = job.outDir + "/" + core::dccExportFileName(f);
-      const std::string what = core::exportRetargetFolder(folder, rig, f, path, exportSettings);
+      core::DccExportSettings settings = exportSettings;
+      if (f != "glb") settings.split.clear();  // split shapes are the glb's; the other formats keep the rig curves
+      const std::string what = core::exportRetargetFolder(folder, rig, f, path, settings);
       if (!quiet) std::cout << "  exported            " << path << " (" << what << ")\n";
     }
   }

@@ -18,6 +18,13 @@ void declareExportSettings(CLI::App& a, core::DccExportSettings& settings) {
       settings.channelMap);
   add(a, TextOption{"anim-node", "NAME", "anim: the Maya blendShape node the curves are for", "blendShape1"},
       settings.animNode);
+  add(a,
+      TextOption{"split", "KIND",
+                 "glb: split shapes instead of the rig's poses. features = one shape pose@marker per feature and "
+                 "pose the take uses, keyed by the feature's weight (plays back as mesh.pc2 exactly); regions[:K] = "
+                 "K regions of features (default 12), one re-fitted weight per region and pose (residual printed)",
+                 "off: the rig's poses keyed by the rig curves"},
+      settings.split);
 }
 
 }  // namespace blendmap::app

@@ -8,7 +8,7 @@
 
 namespace blendmap::app {
 
-/// Declares --rig-unit, --channel-map and --anim-node on a command.
+/// Declares --rig-unit, --channel-map, --anim-node and --split on a command.
 void declareExportSettings(CLI::App& app, core::DccExportSettings& settings);
 
 }  // namespace blendmap::app

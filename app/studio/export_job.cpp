@@ -51,7 +51,19 @@ std::string writeOutputs(const core::Retargeter& r, const core::TakeSolution& so
       if (formats[i] != "anim") throw;
       notes += std::string(notes.empty() ? "" : ", ") + "no .anim (" + e.what() + ")";
     }
-    if (progress && !progress(0.95 + 0.05 * static_cast<double>(i + 1) / formats.size())) throw core::Cancelled();
+    if (progress && !progress(0.95 + 0.05 * static_cast<double>(i + 1) / (formats.size() + 1))) throw core::Cancelled();
+  }
+  // The local mapping itself as split shapes (result_split.glb, `export --split features`): what plays back as
+  // mesh.pc2 in any glTF client. The global solve has none (its curves are exact), a dense take too many.
+  if (solution.params.solver != core::SolverKind::Global) {
+    core::DccExportSettings split;
+    split.split = "features";
+    try {
+      core::exportRetargetFolder(written, r.rig(), "glb", folder + "/result_split.glb", split);
+      notes += ", result_split.glb";
+    } catch (const core::Error& e) {
+      notes += std::string(", no result_split.glb (") + e.what() + ")";
+    }
   }
   if (progress) progress(1.0);
   return notes;

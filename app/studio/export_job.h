@@ -1,8 +1,9 @@
 #pragma once
 // Export from the studio: the same four files `blendmap retarget` writes (labels.csv, curves.csv, mesh.pc2,
 // report.json), staged and moved into place together (core/util/atomic_file.h), then the DCC files beside them
-// (result.glb, result_livelink.csv, result.anim; core/export/dcc_export.h), on a worker thread with progress. The
-// mesh cache is streamed frame by frame through core::evaluate, which is where the progress comes from.
+// (result.glb, result_livelink.csv, result.anim, and result_split.glb: split shapes by features;
+// core/export/dcc_export.h), on a worker thread with progress. The mesh cache is streamed frame by frame through
+// core::evaluate, which is where the progress comes from.
 
 #include <atomic>
 #include <functional>

@@ -1,14 +1,20 @@
 #include "core/export/dcc_export.h"
 
+#include "core/export/feature_labels.h"
 #include "core/export/gltf_export.h"
 #include "core/export/livelink_export.h"
 #include "core/export/maya_anim.h"
 #include "core/export/mdd.h"
 #include "core/export/rig_unit.h"
 #include "core/formats/pc2.h"
+#include "core/mesh/mesh_topology.h"
+#include "core/model/feature_graph.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/format.h"
+#include "core/util/text_file.h"
+
+#include <filesystem>
 
 namespace blendmap::core {
 
@@ -22,6 +28,34 @@ std::string dccExportFileName(const std::string& format) {
   return "result." + format;
 }
 
+namespace {
+
+// Split shapes of the folder's run: labels.csv and the blend rebuilt on the rig with the run's options.
+SplitShapes splitShapes(const RetargetFolder& folder, const Rig& rig, const std::string& split) {
+  const SplitSpec spec = parseSplitSpec(split);
+  if (!folder.partitionBlend)
+    throw Error(folder.dir +
+                "/report.json: the run used a variant blend (--blend per-pose or consensus off the "
+                "surface), which split shapes cannot reproduce; re-run with the default blend");
+  const std::string path = (std::filesystem::path(folder.dir) / "labels.csv").string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": missing; --split needs the run's labels.csv");
+  const FeatureLabels labels = parseFeatureLabels(readTextFile(path, "labels"), path, rig);
+  if (labels.numFrames() != static_cast<int>(folder.curves.frameNumbers.size()))
+    throw Error(path + " has " + std::to_string(labels.numFrames()) + " frames but curves.csv has " +
+                std::to_string(folder.curves.frameNumbers.size()) + " (files of different runs?)");
+  const std::vector<Eigen::MatrixXd> meshes = readPc2((std::filesystem::path(folder.dir) / "mesh.pc2").string());
+  const MeshTopology topology = buildMeshTopology(rig);
+  const Blender blender(rig, topology, labels.vertices, folder.blend);
+  if (!spec.regions) return splitByFeatures(rig, blender, labels, meshes);
+  FeatureGraphOptions graphOptions;
+  if (!folder.graphKind.empty()) graphOptions.kind = kGraphKindNames.parse(folder.graphKind);
+  const FeatureGraph graph = buildFeatureGraph(rig, topology, labels.vertices, graphOptions);
+  return splitByRegions(rig, blender, graph, labels, meshes, spec.numRegions);
+}
+
+}  // namespace
+
 std::string exportRetargetFolder(const RetargetFolder& folder, const Rig& rig, const std::string& format,
                                  const std::string& out, const DccExportSettings& settings) {
   const std::string& from = folder.dir;
@@ -31,6 +65,8 @@ std::string exportRetargetFolder(const RetargetFolder& folder, const Rig& rig, c
   const std::string& animNode = settings.animNode;
   const size_t frames = folder.curves.frameNumbers.size();
   std::string what;
+  if (!settings.split.empty() && format != "glb")
+    throw Error("--split applies to --format glb (the other formats carry the rig's own poses' curves)");
   if (format == "mdd") {
     const std::vector<Eigen::MatrixXd> meshes = readPc2(from + "/mesh.pc2");
     writeFileAtomic(out, [&](std::ostream& o) { writeMdd(o, meshes, folder.fps); });
@@ -44,9 +80,23 @@ std::string exportRetargetFolder(const RetargetFolder& folder, const Rig& rig, c
     for (size_t f = 0; f < frames; ++f) times[f] = (folder.curves.frameNumbers[f] - first) / folder.fps;
     GltfExportOptions o;
     o.metresPerUnit = metresPerUnit(u);
-    writeFileAtomic(out, gltfBinary(rig, curves, times, o));
-    what = std::to_string(rig.numPoses()) + " morph targets, " + std::to_string(frames) + " keys at " +
-           fmt("%g", folder.fps) + " fps, rig unit " + rigUnitName(u);
+    if (settings.split.empty()) {
+      writeFileAtomic(out, gltfBinary(rig, curves, times, o));
+      what = std::to_string(rig.numPoses()) + " morph targets, ";
+    } else {
+      const SplitShapes split = splitShapes(folder, rig, settings.split);
+      writeFileAtomic(out, gltfBinary(rig, split, times, o));
+      size_t stored = 0;
+      for (const SplitShape& shape : split.shapes) stored += shape.vertices.size();
+      what = std::to_string(split.shapes.size()) + " split shapes by " + split.kind + " (sparse, " +
+             fmt("%.1f", static_cast<double>(stored) / std::max<size_t>(1, split.shapes.size())) +
+             " vertices each on average), residual against mesh.pc2 RMS " + fmt("%.3g", split.residualRms) + ", max " +
+             fmt("%.3g", split.residualMax) + " rig units, ";
+      // By features the sum is the blend itself; a large residual means the rig or the blend is not the run's.
+      if (split.kind == "features" && split.residualMax > 1e-4 * rig.diagonal())
+        what += "NOT the blend of this run (was it retargeted on another rig or blend?), ";
+    }
+    what += std::to_string(frames) + " keys at " + fmt("%g", folder.fps) + " fps, rig unit " + rigUnitName(u);
     if (guessed)
       what += std::string(" (rig unit guessed as ") + rigUnitName(u) + " from the head's " +
               fmt("%.4g", rig.diagonal()) + "-unit bounding box; --rig-unit to override)";

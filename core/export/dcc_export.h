@@ -22,6 +22,9 @@ struct DccExportSettings {
   std::string rigUnit;                   ///< glb: cm, mm or m ("" = guess from the head's size and say so)
   std::string channelMap;                ///< livelink: channel map JSON ("" = the built-in map)
   std::string animNode = "blendShape1";  ///< anim: the Maya blendShape node
+  /// glb: "" = the rig's poses keyed by the rig curves; "features" or "regions[:K]" = split shapes
+  /// (split_shapes.h) rebuilt from labels.csv and the run's blend options. Other formats refuse it.
+  std::string split;
 };
 
 /// Writes `format` of the retarget folder (readRetargetFolder; solved on `rig`) to `out`, atomically; returns one

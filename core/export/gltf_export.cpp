@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 
@@ -63,14 +64,78 @@ int addVec3(tinygltf::Model& m, const Eigen::MatrixXd& points, double scale, boo
                      hi);
 }
 
+// A morph target's POSITION as a sparse accessor: #V entries, zero but at the shape's vertices (ascending, as glTF
+// requires of sparse indices). min/max cover the implicit zeros too.
+int addSparseVec3(tinygltf::Model& m, int numVertices, const SplitShape& shape, double scale) {
+  std::vector<uint32_t> indices(shape.vertices.begin(), shape.vertices.end());
+  std::vector<float> values(indices.size() * 3);
+  std::vector<double> lo(3, 0.0), hi(3, 0.0);
+  for (size_t j = 0; j < indices.size(); ++j)
+    for (int k = 0; k < 3; ++k) {
+      const float x = static_cast<float>(shape.deltas(static_cast<Eigen::Index>(j), k) * scale);
+      values[3 * j + k] = x;
+      lo[k] = std::min<double>(lo[k], x);
+      hi[k] = std::max<double>(hi[k], x);
+    }
+  tinygltf::Accessor a;
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.count = static_cast<size_t>(numVertices);
+  a.type = TINYGLTF_TYPE_VEC3;
+  a.minValues = lo;
+  a.maxValues = hi;
+  a.sparse.isSparse = true;
+  a.sparse.count = static_cast<int>(indices.size());
+  a.sparse.indices.bufferView = addView(m, indices.data(), indices.size() * sizeof(uint32_t), 0);
+  a.sparse.indices.byteOffset = 0;
+  a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  a.sparse.values.bufferView = addView(m, values.data(), values.size() * sizeof(float), 0);
+  a.sparse.values.byteOffset = 0;
+  m.accessors.push_back(a);
+  return static_cast<int>(m.accessors.size()) - 1;
+}
+
+// One morph target: a dense rig pose or a sparse split shape.
+struct Target {
+  std::string name;
+  const Eigen::MatrixXd* dense = nullptr;
+  const SplitShape* sparse = nullptr;
+};
+
+std::string writeGlb(const Rig& rig, const std::vector<Target>& targets, const Eigen::MatrixXd& curves,
+                     const std::vector<double>& times, const GltfExportOptions& options, tinygltf::Value assetExtras);
+
 }  // namespace
 
 std::string gltfBinary(const Rig& rig, const Eigen::MatrixXd& curves, const std::vector<double>& times,
                        const GltfExportOptions& options) {
-  const int np = rig.numPoses();
+  std::vector<Target> targets(rig.numPoses());
+  for (int p = 0; p < rig.numPoses(); ++p) targets[p] = {rig.poseNames[p], &rig.deltas[p], nullptr};
+  return writeGlb(rig, targets, curves, times, options, {});
+}
+
+std::string gltfBinary(const Rig& rig, const SplitShapes& split, const std::vector<double>& times,
+                       const GltfExportOptions& options) {
+  std::vector<Target> targets(split.shapes.size());
+  for (size_t k = 0; k < split.shapes.size(); ++k) targets[k] = {split.shapes[k].name, nullptr, &split.shapes[k]};
+  // What the split is and how far it is from the blended mesh, for whoever opens the file later.
+  tinygltf::Value::Object info;
+  info["split"] = tinygltf::Value(split.kind);
+  info["residual_rms"] = tinygltf::Value(split.residualRms);
+  info["residual_max"] = tinygltf::Value(split.residualMax);
+  info["rig_unit_metres"] = tinygltf::Value(options.metresPerUnit);
+  tinygltf::Value::Object extras;
+  extras["blendmap"] = tinygltf::Value(std::move(info));
+  return writeGlb(rig, targets, split.curves, times, options, tinygltf::Value(std::move(extras)));
+}
+
+namespace {
+
+std::string writeGlb(const Rig& rig, const std::vector<Target>& targets, const Eigen::MatrixXd& curves,
+                     const std::vector<double>& times, const GltfExportOptions& options, tinygltf::Value assetExtras) {
+  const int np = static_cast<int>(targets.size());
   if (curves.cols() != np)
-    throw Error("internal: " + std::to_string(curves.cols()) + " curves for a rig with " + std::to_string(np) +
-                " poses");
+    throw Error("internal: " + std::to_string(curves.cols()) + " curves for " + std::to_string(np) + " morph targets");
+  if (np == 0) throw Error("glTF export: no morph targets to write (the take uses no pose?)");
   if (static_cast<size_t>(curves.rows()) != times.size() || times.empty())
     throw Error("internal: glTF export needs one time per frame and at least one frame");
   for (size_t f = 1; f < times.size(); ++f)
@@ -82,6 +147,7 @@ std::string gltfBinary(const Rig& rig, const Eigen::MatrixXd& curves, const std:
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = "blendmap";
+  m.asset.extras = std::move(assetExtras);
   m.buffers.resize(1);
   const double s = options.metresPerUnit;
 
@@ -95,9 +161,10 @@ std::string gltfBinary(const Rig& rig, const Eigen::MatrixXd& curves, const std:
   prim.indices = addAccessor(m, indexView, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, tri.indices.size(),
                              TINYGLTF_TYPE_SCALAR, {0.0}, {static_cast<double>(maxIndex)});
   tinygltf::Value::Array names;
-  for (int p = 0; p < np; ++p) {
-    prim.targets.push_back({{"POSITION", addVec3(m, rig.deltas[p], s, true)}});
-    names.emplace_back(rig.poseNames[p]);
+  for (const Target& t : targets) {
+    const int accessor = t.dense ? addVec3(m, *t.dense, s, true) : addSparseVec3(m, rig.numVertices(), *t.sparse, s);
+    prim.targets.push_back({{"POSITION", accessor}});
+    names.emplace_back(t.name);
   }
   tinygltf::Mesh mesh;
   mesh.name = options.name;
@@ -151,5 +218,7 @@ std::string gltfBinary(const Rig& rig, const Eigen::MatrixXd& curves, const std:
   if (!writer.WriteGltfSceneToStream(&m, out, false, true)) throw Error("glTF export: tinygltf could not write");
   return out.str();
 }
+
+}  // namespace
 
 }  // namespace blendmap::core

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/export/split_shapes.h"
 #include "core/formats/rig.h"
 
 namespace blendmap::core {
@@ -27,6 +28,12 @@ struct GltfExportOptions {
 /// per frame, in seconds, strictly increasing. Throws Error on mismatched sizes, non-increasing times or a rig
 /// without faces.
 std::string gltfBinary(const Rig& rig, const Eigen::MatrixXd& curves, const std::vector<double>& times,
+                       const GltfExportOptions& options = {});
+
+/// The .glb of the rig's neutral with split shapes (split_shapes.h) as its morph targets instead of the poses:
+/// sparse POSITION accessors (only the vertices a shape moves are stored), names `pose@marker` or `pose@regionN`,
+/// keyed by `split.curves` (frames by shapes). asset.extras.blendmap states the split and its residual (rig units).
+std::string gltfBinary(const Rig& rig, const SplitShapes& split, const std::vector<double>& times,
                        const GltfExportOptions& options = {});
 
 }  // namespace blendmap::core

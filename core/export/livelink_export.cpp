@@ -168,7 +168,7 @@ std::string liveLinkTimecode(long frame, double fps) {
   const long h = (seconds / 3600) % 24, m = (seconds / 60) % 60, s = seconds % 60;
   const long ff = static_cast<long>(std::floor(within + 1e-9));
   const long milli = std::lround((within - static_cast<double>(ff)) * 1000.0);
-  char buf[32];
+  char buf[96];  // room for any long, so the compiler can see nothing is cut
   std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld:%02ld.%03ld", h, m, s, ff, std::min(milli, 999L));
   return buf;
 }

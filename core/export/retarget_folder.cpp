@@ -70,6 +70,18 @@ RetargetFolder readRetargetFolder(const std::string& dir) {
   const Json r = Json::parseFile(report);
   f.fps = r.numberOr("fps", 0.0);
   if (!(f.fps > 0.0) || !std::isfinite(f.fps)) throw Error(report + ": has no positive \"fps\"");
+  f.solver = r.stringOr("solver", "");
+  if (const Json* g = r.find("graph"); g && g->isObject()) f.graphKind = g->stringOr("kind", "");
+  if (const Json* b = r.find("blend"); b && b->isObject()) {
+    f.blendKnown = true;
+    f.blend.radius = b->numberOr("radius", f.blend.radius);
+    f.blend.maxFeatures = static_cast<int>(b->numberOr("max_features", f.blend.maxFeatures));
+    f.blend.geodesic = b->boolOr("geodesic", f.blend.geodesic);
+    f.blend.ownVertex = b->boolOr("own_vertex", f.blend.ownVertex);
+    f.partitionBlend = b->stringOr("mode", "partition") == "partition" && !b->boolOr("consensus_off_surface", false);
+    if (!(f.blend.radius > 0.0) || f.blend.maxFeatures < 1)
+      throw Error(report + ": \"blend\" has a radius or max_features out of range");
+  }
   f.meshHeader = readPc2Header(mesh);
   if (f.meshHeader.samples != static_cast<int32_t>(f.curves.frameNumbers.size()))
     throw Error(mesh + " has " + std::to_string(f.meshHeader.samples) + " frames but " + curves + " has " +

@@ -1,11 +1,12 @@
 #pragma once
 // A `blendmap retarget` output folder read back for export: curves.csv (the rig curves), mesh.pc2 (the blended
-// meshes) and report.json (the take's frame rate).
+// meshes), report.json (the take's frame rate, the solver and the blend options) and, for split shapes, labels.csv.
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "core/blend/blender.h"
 #include "core/formats/pc2.h"
 #include "core/formats/rig.h"
 #include "core/util/limits.h"
@@ -27,6 +28,13 @@ struct RetargetFolder {
   CurveTable curves;
   double fps = 0.0;  ///< frames per second (report.json's "fps")
   Pc2Header meshHeader;
+  std::string solver;       ///< report.json's "solver"
+  BlendOptions blend;       ///< report.json's "blend" (defaults for folders written before it was recorded)
+  bool blendKnown = false;  ///< report.json has a "blend" block
+  /// The run blended with method.md's partition of unity (no per-pose or off-surface variant): split shapes by
+  /// features reproduce it exactly.
+  bool partitionBlend = true;
+  std::string graphKind;  ///< report.json's "graph"."kind" ("" when absent)
 };
 
 /// Reads curves.csv, report.json and mesh.pc2's header from `dir`. Throws Error naming the folder or file when the

@@ -213,6 +213,17 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   graph.set("kind", graphKindName(r.setup().graph.kind));
   graph.set("edges", r.graph().edges.size());
   j.set("graph", graph);
+  // How feature weights spread over the mesh: what `blendmap export --split` needs to rebuild the blend exactly.
+  const RetargetSetup& setup = r.setup();
+  Json blend = Json::object();
+  blend.set("radius", setup.blend.radius);
+  blend.set("max_features", setup.blend.maxFeatures);
+  blend.set("geodesic", setup.blend.geodesic);
+  blend.set("own_vertex", setup.blend.ownVertex);
+  blend.set("mode", kSetBlendModeNames.str(setup.poseBlend.mode));
+  blend.set("consensus_off_surface", setup.poseBlend.consensusOffSurface);
+  blend.set("sigma", r.blender().sigma());
+  j.set("blend", blend);
   const Alignment& a = r.alignment();
   Json align = Json::object();
   align.set("neutral_frame", r.take().frameNumbers[a.neutralFrameIndex]);

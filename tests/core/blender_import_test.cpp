@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/export/retarget_folder.h"
+#include "core/formats/pc2.h"
 #include "core/formats/rig_io.h"
 #include "core/util/json.h"
 #include "support/test_support.h"
@@ -85,6 +86,46 @@ TEST(BlenderImport, ShapeKeysAndKeyedValuesMatchTheCurves) {
       for (int k = 0; k < 3; ++k)
         worst = std::max(worst, std::abs(flat->asArray()[3 * v + k].asNumber() - expected(v, k)));
     EXPECT_LT(worst, 1e-5 * tiny.diagonal()) << "frame " << f;
+  }
+}
+
+// The local mapping as split shapes (--split features, sparse morph targets): Blender plays them back as a plain
+// shape-key sum, and the mesh it evaluates must be mesh.pc2 itself, not an approximation.
+TEST(BlenderImport, SplitShapesPlayBackAsTheRetargetedMesh) {
+  if (!haveBlender())
+    GTEST_SKIP() << "blender is not installed (apt-get install blender python3-numpy, or scripts/install-deps.sh)";
+  test::TempDir dir{"blendmap-blender-split"};
+  const std::string rig = test::writeTinyRig(dir.str("rig"));
+  const std::string take = test::writeTinyTake(dir.str("take.csv"), 24);
+  const std::string out = dir.str("out"), json = dir.str("blender.json");
+  auto r = runCli("retarget --rig '" + rig + "' --take '" + take +
+                  "' --fps 30 --export glb --split features "
+                  "--rig-unit m --out '" +
+                  out + "' --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string script = test::sourceDir() + "/tests/support/blender/read_glb.py";
+  r = runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + script + "' -- '" + out +
+                 "/result.glb' '" + json + "' 30 0,11,23");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const core::Json result = core::Json::parseFile(json);
+  ASSERT_EQ(result.find("objects")->size(), 1u) << r.output;
+  const core::Json& obj = result.find("objects")->asArray()[0];
+  const size_t keys = obj.find("shape_keys")->size();
+  EXPECT_GT(keys, 7u) << "more shapes than the rig's six poses (plus Basis)";
+  const std::vector<Eigen::MatrixXd> meshes = core::readPc2(out + "/mesh.pc2");
+  const core::Rig tiny = core::loadRig(rig);
+  for (int f : {0, 11, 23}) {
+    const core::Json* flat = obj.find("meshes")->find(std::to_string(f));
+    ASSERT_TRUE(flat != nullptr) << "frame " << f;
+    ASSERT_EQ(flat->size(), 3u * tiny.numVertices());
+    double worst = 0.0, moved = 0.0;
+    for (int v = 0; v < tiny.numVertices(); ++v)
+      for (int k = 0; k < 3; ++k) {
+        worst = std::max(worst, std::abs(flat->asArray()[3 * v + k].asNumber() - meshes[f](v, k)));
+        moved = std::max(moved, std::abs(meshes[f](v, k) - tiny.neutral(v, k)));
+      }
+    EXPECT_LT(worst, 1e-5) << "frame " << f;
+    if (f > 0) EXPECT_GT(moved, 0.05) << "frame " << f << " does not move: the check would prove nothing";
   }
 }
 

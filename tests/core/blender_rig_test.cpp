@@ -106,7 +106,9 @@ TEST(BlenderRig, BlendersGlbExportsLoadAsTheObjRigAndRetargetTheSame) {
     const core::Rig rig = core::loadRig(glb);
     EXPECT_EQ(rig.poseNames, obj.poseNames);
     EXPECT_EQ(rig.numVertices(), obj.numVertices()) << rig.weldedVertices << " welded";
-    if (shading == "flat") EXPECT_GT(rig.weldedVertices, 0) << "flat shading splits vertices per face";
+    if (shading == "flat") {
+      EXPECT_GT(rig.weldedVertices, 0) << "flat shading splits vertices per face";
+    }
     const double worst = test::worstNearestVertexMismatch(obj, rig);
     EXPECT_LT(worst, 1e-5 * obj.diagonal()) << "positions and axes survive Blender's export";
     const std::string out = dir.str("out-" + shading);

@@ -67,6 +67,23 @@ TEST_F(GltfValidator, OurGlbExportHasNoErrors) {
             << messages;
 }
 
+TEST_F(GltfValidator, SplitShapesHaveNoErrors) {
+  // Split shapes are sparse accessors (no buffer view of their own, indices and values views): the validator checks
+  // the indices increase, the bounds cover the implicit zeros and the views carry no target.
+  test::TempDir work("blendmap-gltf-split");
+  exportGlb(work, 20);
+  for (const char* split : {"features", "regions:3"}) {
+    const std::string glb = work.str(std::string("split-") + split[0] + ".glb");
+    const auto r = runCli("export --from '" + work.str("out") + "' --rig '" + work.str("rig") +
+                          "' --format glb --rig-unit cm --split " + split + " --out '" + glb + "' --quiet");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const core::Json report = validate(glb);
+    std::string messages;
+    for (const auto& m : report.find("messages")->asArray()) messages += m.asString() + "\n";
+    EXPECT_EQ(report.find("numErrors")->asNumber(), 0) << split << "\n" << messages;
+  }
+}
+
 TEST_F(GltfValidator, TheValidatorCatchesABrokenFile) {
   // The oracle is only as good as its ability to fail: a .glb with a component type glTF does not have (5126, FLOAT,
   // made 5127; same length, so the container stays well formed) must not pass.

@@ -183,10 +183,12 @@ TEST(StudioApp, ExportWritesWhatTheCliWrites) {
   }
   for (const char* f : {"labels.csv", "curves.csv", "mesh.pc2", "report.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   // The DCC files beside them (the embedded default is at 60 fps, Maya's ntscf, so the .anim is written too).
-  for (const char* f : {"result.glb", "result_livelink.csv", "result.anim"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const char* f : {"result.glb", "result_livelink.csv", "result.anim", "result_split.glb"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_TRUE(app.model().errorMessage.empty()) << app.model().errorMessage;
   EXPECT_NE(app.model().statusLine.find("exported"), std::string::npos);
-  EXPECT_NE(app.model().statusLine.find("result.glb, result_livelink.csv, result.anim"), std::string::npos)
+  EXPECT_NE(app.model().statusLine.find("result.glb, result_livelink.csv, result.anim, result_split.glb"),
+            std::string::npos)
       << app.model().statusLine;
 }
 
