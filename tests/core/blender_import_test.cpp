@@ -125,7 +125,9 @@ TEST(BlenderImport, SplitShapesPlayBackAsTheRetargetedMesh) {
         moved = std::max(moved, std::abs(meshes[f](v, k) - tiny.neutral(v, k)));
       }
     EXPECT_LT(worst, 1e-5) << "frame " << f;
-    if (f > 0) EXPECT_GT(moved, 0.05) << "frame " << f << " does not move: the check would prove nothing";
+    if (f > 0) {
+      EXPECT_GT(moved, 0.05) << "frame " << f << " does not move: the check would prove nothing";
+    }
   }
 }
 
