@@ -12,8 +12,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
+#include "core/formats/pc2.h"
 #include "core/formats/rig_io.h"
 #include "core/util/format.h"
 #include "core/util/json.h"
@@ -169,6 +171,112 @@ TEST(BlenderRig, BlendersFbxExportsLoadAsTheObjRigInCentimetres) {
   }
   const std::string junk = dir.write("junk.fbx", "; not an FBX file\n");
   EXPECT_NE(test::errorOf([&] { core::loadRig(junk); }).find("junk.fbx: not a readable FBX file"), std::string::npos);
+}
+
+// The real rig the way a user's Blender hands it over (issue 12): Blender builds the shape-key object from the
+// ICT-FaceKit OBJs (26,719 vertices, 57 poses) and exports .glb smooth and flat and .fbx. Each must load as the
+// OBJ rig's geometry, and the worked example's take, mapped by marker positions, must retarget on it as on the OBJ
+// folder. "As" at the level a user sees: the blended meshes, marker RMS and rig-curve residual agree. The loaders
+// weld vertices that coincide in the neutral and every pose (what undoes an exporter's splits), and ICT-FaceKit has
+// 208 such vertices of its own (mesh parts that touch), so a glTF or FBX rig is connected where the OBJ folder is
+// not: its feature graph has a few more edges and near-tied features pick other pose sets. The three Blender files
+// must agree with each other and with our own .glb export of the OBJ rig label for label. Skips, saying why, without
+// `blender` or ../shared/data.
+TEST(BlenderRig, IctFaceKitFromBlenderRetargetsAsTheObjFolder) {
+  if (!haveBlender()) GTEST_SKIP() << kNoBlender;
+  const std::string data = test::sharedDataDir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is not here (the ICT-FaceKit rig)";
+  test::TempDir dir{"blendmap-blender-ict"};
+  const std::string objRig = data + "/ict-facekit";
+  auto r = test::synthWorkedExample(data, dir.str("take"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string take = dir.str("take/markers.csv");
+  // The map by position (points on the OBJ neutral, rig units), then the same points in the FBX's centimetres.
+  r = runCli("map convert --from-rig '" + objRig + "' --to-rig '" + objRig + "' --map '" + dir.str("take/map.csv") +
+             "' --positions --out '" + dir.str("positions.csv") + "' --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  {
+    std::ifstream in(dir.str("positions.csv"));
+    std::ofstream o(dir.str("positions_cm.csv"));
+    std::string line;
+    std::getline(in, line);
+    o << line << "\n";
+    while (std::getline(in, line)) {
+      std::stringstream l(line);
+      std::string name, x, y, z;
+      std::getline(l, name, ','), std::getline(l, x, ','), std::getline(l, y, ','), std::getline(l, z, ',');
+      o << name;
+      for (const std::string* c : {&x, &y, &z}) o << core::fmt(",%.9g", 100 * std::stod(*c));
+      o << "\n";
+    }
+  }
+  auto retarget = [&](const std::string& rig, const std::string& map, const std::string& out) {
+    const auto rr =
+        runCli("retarget --rig '" + rig + "' --take '" + take + "' --map '" + map + "' --out '" + out + "' --quiet");
+    EXPECT_EQ(rr.exitCode, 0) << rr.output;
+    return core::Json::parseFile(out + "/report.json");
+  };
+  const core::Rig obj = core::loadRig(objRig);
+  const core::Json objReport = retarget(objRig, dir.str("positions.csv"), dir.str("out-obj"));
+  const std::vector<Eigen::MatrixXd> objMeshes = core::readPc2(dir.str("out-obj/mesh.pc2"));
+  // Our own .glb of the OBJ rig: the reference the Blender files must match label for label.
+  r = runCli("export --from '" + dir.str("out-obj") + "' --rig '" + objRig + "' --format glb --rig-unit m --out '" +
+             dir.str("ours.glb") + "' --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  retarget(dir.str("ours.glb"), dir.str("positions.csv"), dir.str("out-ours"));
+  const Labels ours = readLabels(dir.str("out-ours/labels.csv"));
+  const auto metric = [](const core::Json& report, const char* name) {
+    return report.find("metrics")->find(name)->asNumber();
+  };
+  for (const std::string file : {"face_smooth.glb", "face_flat.glb", "face.fbx"}) {
+    SCOPED_TRACE(file);
+    const bool fbx = file.find(".fbx") != std::string::npos;
+    r = makeBlenderRig(objRig, dir.str(file), file.find("flat") != std::string::npos ? "flat" : "smooth");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    core::Rig rig = core::loadRig(dir.str(file));
+    EXPECT_EQ(rig.poseNames, obj.poseNames);
+    EXPECT_EQ(rig.numVertices(), obj.numVertices() - 208) << rig.weldedVertices << " welded";
+    const double scale = fbx ? 100.0 : 1.0;  // Blender's FBX export is in centimetres of its metres
+    rig.neutral /= scale;
+    for (Eigen::MatrixXd& d : rig.deltas) d /= scale;
+    const std::vector<int> near = test::nearestVertexMap(obj, rig);
+    double worst = 0.0;
+    for (int v = 0; v < obj.numVertices(); ++v) {
+      worst = std::max(worst, (rig.neutral.row(near[v]) - obj.neutral.row(v)).norm());
+      for (int p = 0; p < obj.numPoses(); ++p) {
+        const double e = (rig.deltas[p].row(near[v]) - obj.deltas[p].row(v)).norm();
+        worst = std::max(worst, e);
+      }
+    }
+    EXPECT_LT(worst, 1e-5 * obj.diagonal()) << "positions, poses and axes survive Blender's export";
+
+    const std::string out = dir.str("out-" + file);
+    const core::Json report = retarget(dir.str(file), dir.str(fbx ? "positions_cm.csv" : "positions.csv"), out);
+    const Labels theirs = readLabels(out + "/labels.csv");
+    ASSERT_EQ(theirs.sets.size(), ours.sets.size());
+    size_t same = 0;
+    for (size_t k = 0; k < ours.sets.size(); ++k) same += theirs.sets[k] == ours.sets[k];
+    EXPECT_GT(same, 0.995 * ours.sets.size()) << "pose sets as on our own .glb of the rig";
+    // Against the OBJ folder: the same result where a user looks.
+    EXPECT_NEAR(metric(report, "marker_rms") / scale, metric(objReport, "marker_rms"),
+                0.01 * metric(objReport, "marker_rms"));
+    EXPECT_NEAR(metric(report, "curve_fit_rms") / scale, metric(objReport, "curve_fit_rms"),
+                0.02 * metric(objReport, "curve_fit_rms"));
+    const std::vector<Eigen::MatrixXd> meshes = core::readPc2(out + "/mesh.pc2");
+    ASSERT_EQ(meshes.size(), objMeshes.size());
+    const std::vector<int> moving = obj.movingVertices();
+    double diff = 0.0, motion = 0.0;
+    for (size_t f = 0; f < meshes.size(); ++f)
+      for (int v : moving) {
+        diff += (meshes[f].row(near[v]) / scale - objMeshes[f].row(v)).squaredNorm();
+        motion += (objMeshes[f].row(v) - obj.neutral.row(v)).squaredNorm();
+      }
+    EXPECT_LT(std::sqrt(diff / motion), 0.1) << "blended meshes within 10% of the motion of the OBJ folder's";
+    RecordProperty(file + "_mesh_difference", core::fmt("%.4f", std::sqrt(diff / motion)));
+    std::cout << file << ": " << same << " of " << ours.sets.size() << " pose sets as our .glb's; marker RMS "
+              << metric(report, "marker_rms") / scale << " vs " << metric(objReport, "marker_rms")
+              << " on the OBJ folder; mesh difference " << std::sqrt(diff / motion) << " of the motion\n";
+  }
 }
 
 }  // namespace
