@@ -4,6 +4,7 @@
 
 #include "app/options/command_line.h"
 #include "app/options/preset.h"
+#include "core/util/text_file.h"
 
 namespace blendmap::app {
 
@@ -78,6 +79,11 @@ constexpr RealOption kTolerance{"tolerance",
                                 lim::kTolerance.min,
                                 lim::kTolerance.max,
                                 "BP stops when no message changes by more than T"};
+constexpr TextOption kPrune{"prune", "MODE",
+                            "BP over per-feature lists of the pose pairs that can still win: exact (dead-end "
+                            "elimination: the same labels; slower than the full vectorised solve today, see "
+                            "BENCHMARKS.md), cap:K (exact, then at most K per feature: not exact), or off",
+                            "off"};
 constexpr FlagOption kColdStart{"cold-start", "start every frame's BP from zero messages (default: warm start)"};
 const ChoiceOption kWeights{
     "weights", "simplex", {"simplex", "box"}, "pose weights: convex with the neutral (paper) or each in [0, 1]"};
@@ -136,6 +142,7 @@ void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
   add(app, kRefitKt, v.refitKt);
   add(app, kTolerance, v.tolerance);
   add(app, kColdStart, v.coldStart);
+  add(app, kPrune, v.prune);
   v.weightsOption = add(app, kWeights, v.weights);
   add(app, kGraph, v.graph);
   add(app, kK, v.k);
@@ -171,6 +178,20 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
   job.params.global.l2 = v.globalL2;
   job.params.bp.tolerance = v.tolerance;
   job.params.bp.warmStart = !v.coldStart;
+  {
+    const std::string mode = v.prune.empty() ? "off" : v.prune;
+    long cap = 0;
+    if (mode == "exact") {
+      job.params.bp.prune = true;
+    } else if (mode == "off") {
+      job.params.bp.prune = false;
+    } else if (mode.rfind("cap:", 0) == 0 && core::parseInt(mode.substr(4), cap) && cap >= 1 && cap <= 100000) {
+      job.params.bp.prune = true;
+      job.params.bp.pruneCap = static_cast<int>(cap);
+    } else {
+      throw UsageError("--prune '" + mode + "': use off, exact or cap:K (K >= 1)");
+    }
+  }
   job.params.sets.setSize = v.setSize;
   job.params.sets.candidatePoses = v.setCandidates;
   job.params.refit.enabled = v.refit;

@@ -11,6 +11,7 @@
 #include "core/math/kernels.h"
 #include "core/solve/bp_message.h"
 #include "core/solve/bp_sweeps.h"
+#include "core/solve/pruned_bp.h"
 #include "core/util/error.h"
 #include "core/util/parallel_for.h"
 
@@ -128,8 +129,7 @@ BpSolver::BpSolver(const LabelSet& labels, const FeatureGraph& graph, const BpOp
     : labels_(labels), graph_(graph), options_(options), layout_(labels), edges_(graph) {
   const int nf = graph.numFeatures();
   stride_ = static_cast<size_t>(layout_.size());
-  messages_.assign(edges_.target.size() * stride_, 0.0f);
-  theta_.assign(static_cast<size_t>(nf) * stride_, kInf);
+  (void)nf;
   const size_t L = static_cast<size_t>(labels.size());
   work_.belief.resize(stride_);
   work_.scratch.resize(static_cast<size_t>(layout_.shape().messageScratch()));
@@ -143,6 +143,30 @@ BpSolver::BpSolver(const LabelSet& labels, const FeatureGraph& graph, const BpOp
   markAllDirty();
 }
 
+void BpSolver::ensureFullState() {
+  if (!messages_.empty() || edges_.target.empty()) {
+    if (theta_.empty()) theta_.assign(static_cast<size_t>(graph_.numFeatures()) * stride_, kInf);
+    return;
+  }
+  messages_.assign(edges_.target.size() * stride_, 0.0f);
+  theta_.assign(static_cast<size_t>(graph_.numFeatures()) * stride_, kInf);
+}
+
+BpFrameStats BpSolver::solvePruned(const float* unary, const std::vector<int>& previous, double ks, double kt,
+                                   std::vector<int>& labelsOut, SolveVisitor* visitor, int frameIndex) {
+  if (!pruned_) pruned_ = std::make_unique<PrunedBpSolver>(labels_, graph_, options_);
+  pruned_->setOptions(options_);
+  PruneOptions po;
+  po.ks = ks;
+  po.kt = previous.empty() ? 0.0 : kt;
+  po.maxCandidates = options_.pruneCap;
+  const CandidateLabels lists = pruneLabels(labels_, graph_, unary, po);
+  BpFrameStats stats = pruned_->solveFrame(lists, previous, ks, kt, labelsOut, visitor, frameIndex);
+  stats.candidates = lists.meanSize();
+  stats.capped = lists.cut;
+  return stats;
+}
+
 void BpSolver::markAllDirty() {
   for (size_t e = 0; e < edges_.target.size(); ++e) dirty_[e].store(1, std::memory_order_relaxed);
 }
@@ -154,6 +178,7 @@ size_t BpSolver::memoryBytes() const {
     return (w.belief.size() + w.scratch.size() + w.h.size() + w.m.size() + w.old.size() + w.A.size()) * sizeof(float);
   };
   size_t b = (messages_.size() + theta_.size()) * sizeof(float) + workBytes(work_);
+  if (pruned_) b += pruned_->memoryBytes();
   if (pool_)
     for (const Workspace& w : pool_->work) b += workBytes(w);
   return b;
@@ -187,9 +212,11 @@ double BpSolver::halfSweep(bool forward, float ks, int threads, int& ranOn) {
 
 void BpSolver::resetMessages() {
   std::fill(messages_.begin(), messages_.end(), 0.0f);
+  if (pruned_) pruned_->resetMessages();
 }
 
 void BpSolver::setMessages(const std::vector<float>& m) {
+  ensureFullState();
   if (m.size() != messages_.size()) throw Error("internal: message state of a different graph");
   messages_ = m;
 }
@@ -215,6 +242,7 @@ void BpSolver::beliefLanes(int i, float* out) const {
 }
 
 void BpSolver::beliefs(int i, float* out) const {
+  if (theta_.empty()) throw Error("internal: beliefs of a BP solver that has only solved with pruned label lists");
   std::vector<float> lanes(stride_);
   beliefLanes(i, lanes.data());
   layout_.scatter(lanes.data(), out);
@@ -289,6 +317,8 @@ void BpSolver::sendMessages(int i, float ks, double& change, Workspace& w) {
 
 BpFrameStats BpSolver::solveFrame(const float* unary, const std::vector<int>& previous, double ks, double kt,
                                   std::vector<int>& labelsOut, SolveVisitor* visitor, int frameIndex) {
+  if (options_.prune) return solvePruned(unary, previous, ks, kt, labelsOut, visitor, frameIndex);
+  ensureFullState();
   const int nf = graph_.numFeatures();
   const size_t L = static_cast<size_t>(labels_.size());
   const bool temporal = !previous.empty() && kt != 0.0;

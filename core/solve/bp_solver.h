@@ -21,6 +21,7 @@
 #include "core/model/feature_graph.h"
 #include "core/model/label_set.h"
 #include "core/solve/bp_layout.h"
+#include "core/solve/label_pruning.h"
 #include "core/solve/visitor.h"
 
 namespace blendmap::core {
@@ -53,6 +54,13 @@ struct BpOptions {
   /// it would come out bitwise the same, with a change of 0, so labels, energies and sweep counts are unaffected.
   /// Kernel path only (simd, fast messages, no damping). Off: every message is recomputed every sweep.
   bool skipUnchanged = true;
+  /// Label pruning (label_pruning.h): solve over per-feature lists of the pairs that can still win instead of all
+  /// L labels (PrunedBpSolver). Exact (the same labels from the same start, fewer messages' worth of work) unless
+  /// `pruneCap` is set. Threads, SIMD and message skipping then do not apply; the full message state (2|E| L floats,
+  /// 335 MB on the dense ICT graph) is never allocated.
+  bool prune = false;
+  /// With `prune`: at most this many labels per feature after the exact bound, the cheapest by R (0 = exact only).
+  int pruneCap = 0;
 };
 
 struct BpFrameStats {
@@ -60,6 +68,9 @@ struct BpFrameStats {
   double change = 0.0;     ///< largest message change in the last sweep
   bool converged = false;  ///< change fell below the tolerance
   long messages = 0;       ///< messages computed (those skipped as unchanged not counted)
+  /// With pruning: labels per feature kept on average, and labels the heuristic cap removed (0 when exact).
+  double candidates = 0.0;
+  long capped = 0;
   /// Threads the half-sweeps ran on: 1 for the serial loop, else the pool's size (BpOptions::threads resolved
   /// against the graph's size). 0 when no sweep ran (k_s = 0 or no edges).
   int sweepThreads = 0;
@@ -86,7 +97,7 @@ class BpSolver {
   /// Number of directed messages (2 |E|).
   int numMessages() const { return edges_.size(); }
   const BpLayout& layout() const { return layout_; }
-  /// Bytes held: messages, theta and the per-thread buffers.
+  /// Bytes held: messages, theta and the per-thread buffers (the pruned solver's when pruning).
   size_t memoryBytes() const;
   /// The threads a solve of this graph runs on under options().threads: the value if positive, else every core
   /// from kAutoThreadFeatures features on and 1 below.
@@ -111,9 +122,14 @@ class BpSolver {
   /// One half-sweep (forward: index order) on `threads` threads (the pool when more than one); returns the largest
   /// change and sets `ranOn` to the threads it actually used (what BpFrameStats::sweepThreads reports).
   double halfSweep(bool forward, float ks, int threads, int& ranOn);
+  /// Allocates the full message and theta state on the first unpruned solve.
+  void ensureFullState();
+  BpFrameStats solvePruned(const float* unary, const std::vector<int>& previous, double ks, double kt,
+                           std::vector<int>& labelsOut, SolveVisitor* visitor, int frameIndex);
   const LabelSet& labels_;
   const FeatureGraph& graph_;
   BpOptions options_;
+  std::unique_ptr<class PrunedBpSolver> pruned_;  ///< the pruned path's state, made on its first use
   BpLayout layout_;
   size_t stride_ = 0;            ///< floats per message / theta / belief: layout_.size()
   DirectedEdges edges_;          ///< the graph's directed edges, one message each

@@ -1,16 +1,16 @@
 #pragma once
 // Label pruning that provably loses nothing (issue 16): per feature, only the pose pairs that can still win.
 //
-// Dead-end elimination for the causal energy of method.md: with m the feature's cheapest label by R_i (ties to the
-// lowest index), a label l with
-//   R_i(l) - R_i(m) > (k_s deg(i) + k_t) S(l, m)                                        (the bound)
+// Dead-end elimination (Goldstein's criterion) for the causal energy of method.md: a label l with
+//   R_i(l) - R_i(m) > (k_s deg(i) + k_t) S(l, m)    for some other label m                 (the bound)
 // is beaten by m whatever the neighbours and the previous frame chose, because S obeys the triangle inequality
 // (|S(l, t) - S(m, t)| <= S(l, m)): swapping l for m raises no smoothness term by more than S(l, m) per edge and the
-// temporal term by at most k_t S(l, m), and lowers the data term by more. Min-sum BP messages have the same
-// Lipschitz property (m(l) >= m(m) - k_s S(l, m)), so in BP a pruned label is never the minimiser inside a message
-// its feature sends, nor its feature's argmin belief: BP on the pruned lists sends the unpruned solve's messages on
-// the labels kept (messages normalised by min h, which a kept label attains) and picks the same labels. The bound
-// holds for every previous frame, so one pruning of a frame's R serves every k_s' <= k_s, k_t' <= k_t.
+// temporal term by at most k_t S(l, m), and lowers the data term by more. Each label is tested against its best
+// dominator, min_m R(m) + B S(l, m), found in O(L + P) like method.md's fast message. Min-sum BP messages have the
+// same Lipschitz property (m(l) >= m(m) - k_s S(l, m)), so in BP a pruned label is never the minimiser inside a
+// message its feature sends, nor its feature's argmin belief: BP on the pruned lists sends the unpruned solve's
+// messages on the labels kept (messages normalised by min h, which a kept label attains) and picks the same labels.
+// The bound holds for every previous frame, so one pruning of a frame's R serves every k_s' <= k_s, k_t' <= k_t.
 //
 // `maxCandidates` adds a heuristic cut on top (the cheapest labels by R, m always kept): exactness is then lost, and
 // what it costs is measured as an energy difference against the exact lists (BENCHMARKS.md).

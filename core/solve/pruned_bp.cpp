@@ -69,6 +69,11 @@ void PrunedBpSolver::belief(int i, float* out) const {
 
 void PrunedBpSolver::sendMessages(int i, float ks, double& change) {
   if (edges_.offset[i] == edges_.offset[i + 1]) return;
+  // Only messages whose inputs changed since they were last sent (BpOptions::skipUnchanged): the others would come
+  // out the same.
+  bool any = !options_.skipUnchanged;
+  for (int e = edges_.offset[i]; e < edges_.offset[i + 1] && !any; ++e) any = dirty_[e] != 0;
+  if (!any) return;
   const int n = lists_.size(i);
   const int* li = lists_.labels.data() + lists_.offsets[i];
   belief(i, belief_.data());
@@ -76,6 +81,9 @@ void PrunedBpSolver::sendMessages(int i, float ks, double& change) {
   const auto& pa = labels_.posesA();
   const auto& pb = labels_.posesB();
   for (int e = edges_.offset[i]; e < edges_.offset[i + 1]; ++e) {
+    if (options_.skipUnchanged && !dirty_[e]) continue;
+    dirty_[e] = 0;
+    ++sent_;
     const float* back = messages_.data() + msgOffset_[edges_.reverse[e]];
     float hmin = kInf;
     for (int k = 0; k < n; ++k) {
@@ -110,6 +118,8 @@ void PrunedBpSolver::sendMessages(int i, float ks, double& change) {
       A_[pa[l]] = kInf;
       A_[pb[l]] = kInf;
     }
+    if (worst > 0.0f)  // every message j sends has a new input
+      for (int f = edges_.offset[j]; f < edges_.offset[j + 1]; ++f) dirty_[f] = 1;
     change = std::max(change, static_cast<double>(worst));
   }
 }
@@ -134,17 +144,17 @@ BpFrameStats PrunedBpSolver::solveFrame(const CandidateLabels& candidates, const
   BpFrameStats stats;
   const float fks = static_cast<float>(ks);
   if (ks != 0.0 && !graph_.edges.empty()) {
-    long sent = 0;
+    sent_ = 0;
+    dirty_.assign(edges_.target.size(), 1);  // theta changed: every message has new inputs
     runBpSweeps(options_, frameIndex, visitor, stats, [&](bool forward) {
       double change = 0.0;
       if (forward)
         for (int i = 0; i < nf; ++i) sendMessages(i, fks, change);
       else
         for (int i = nf - 1; i >= 0; --i) sendMessages(i, fks, change);
-      sent += edges_.size();
       return change;
     });
-    stats.messages = sent;
+    stats.messages = sent_;
     stats.sweepThreads = 1;
   } else {
     resetMessages();

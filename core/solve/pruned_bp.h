@@ -11,6 +11,7 @@
 // for the labels both frames' lists hold (a warm start as BpSolver's); a label new to a list starts at the largest
 // value of its old message.
 
+#include <cstdint>
 #include <vector>
 
 #include "core/model/directed_edges.h"
@@ -24,7 +25,7 @@ namespace blendmap::core {
 
 class PrunedBpSolver {
  public:
-  /// `labels` and `graph` must outlive the solver. Threads, SIMD and message skipping of `options` do not apply.
+  /// `labels` and `graph` must outlive the solver. Threads and SIMD of `options` do not apply (one thread, scalar).
   PrunedBpSolver(const LabelSet& labels, const FeatureGraph& graph, const BpOptions& options = {});
 
   /// Solves one frame over `candidates` (one list per feature); `previous` holds frame f-1's labels (LabelSet
@@ -52,6 +53,8 @@ class PrunedBpSolver {
   std::vector<float> theta_;   ///< per candidate: R + k_t S(., previous)
   std::vector<float> lookup_;  ///< L entries, +inf but while a message is built
   std::vector<float> A_, belief_, h_;
+  std::vector<uint8_t> dirty_;  ///< per directed edge: an input changed since the message was last sent
+  long sent_ = 0;               ///< messages computed in the current frame
 };
 
 }  // namespace blendmap::core

@@ -17,6 +17,8 @@
 #include "core/solve/pruned_bp.h"
 #include "support/bp_problems.h"
 #include "support/oracles.h"
+#include "support/test_support.h"
+#include "support/tiny_rig.h"
 
 namespace blendmap::core {
 namespace {
@@ -157,6 +159,26 @@ TEST(PrunedBp, CapIsFlaggedAndKeepsTheCheapestLabel) {
     const float* u = unary.data() + static_cast<size_t>(i) * labels.size();
     EXPECT_TRUE(kept(cc, i, static_cast<int>(std::min_element(u, u + labels.size()) - u)));
   }
+}
+
+TEST(PrunedBp, RetargetWithExactPruningWritesTheSameLabels) {
+  // End to end through the CLI, warm starts and the temporal term included: --prune exact must not change a label.
+  test::TempDir dir("blendmap-prune");
+  const std::string rig = test::writeTinyRig(dir.str("rig"));
+  const std::string take = test::writeTinyTake(dir.str("take.csv"), 40);
+  const std::string base = "retarget --rig '" + rig + "' --take '" + take + "' --quiet --out '";
+  auto r = test::runCli(base + dir.str("full") + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = test::runCli(base + dir.str("exact") + "' --prune exact");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(test::slurp(dir.str("full/labels.csv")), test::slurp(dir.str("exact/labels.csv")));
+  r = test::runCli(base + dir.str("capped") + "' --prune cap:1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(test::slurp(dir.str("full/labels.csv")), test::slurp(dir.str("capped/labels.csv")))
+      << "one label per feature is the independent baseline, not BP: the comparison above could not fail otherwise";
+  r = test::runCli(base + dir.str("bad") + "' --prune cap:0");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("cap:K"), std::string::npos) << r.output;
 }
 
 }  // namespace
