@@ -84,6 +84,9 @@ constexpr TextOption kPrune{"prune", "MODE",
                             "elimination: the same labels; slower than the full vectorised solve today, see "
                             "BENCHMARKS.md), cap:K (exact, then at most K per feature: not exact), or off",
                             "off"};
+constexpr FlagOption kCertify{"certify",
+                              "bp: a lower bound on each frame's optimal energy (spanning-tree dual decomposition), "
+                              "reported as the optimality gap (E - LB) / E"};
 constexpr FlagOption kColdStart{"cold-start", "start every frame's BP from zero messages (default: warm start)"};
 const ChoiceOption kWeights{
     "weights", "simplex", {"simplex", "box"}, "pose weights: convex with the neutral (paper) or each in [0, 1]"};
@@ -143,6 +146,7 @@ void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
   add(app, kTolerance, v.tolerance);
   add(app, kColdStart, v.coldStart);
   add(app, kPrune, v.prune);
+  add(app, kCertify, v.certify);
   v.weightsOption = add(app, kWeights, v.weights);
   add(app, kGraph, v.graph);
   add(app, kK, v.k);
@@ -178,6 +182,7 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
   job.params.global.l2 = v.globalL2;
   job.params.bp.tolerance = v.tolerance;
   job.params.bp.warmStart = !v.coldStart;
+  job.params.certify = v.certify;
   {
     const std::string mode = v.prune.empty() ? "off" : v.prune;
     long cap = 0;

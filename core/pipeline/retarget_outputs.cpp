@@ -1,5 +1,6 @@
 #include "core/pipeline/retarget_outputs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -14,6 +15,21 @@ Json num(double v) {
 }  // namespace
 
 namespace {
+// Per certified frame: (E - LB) / E.
+std::vector<double> frameGaps(const TakeSolution& s) {
+  std::vector<double> gaps;
+  for (const FrameSolution& f : s.frames)
+    if (const BpFrame* b = std::get_if<BpFrame>(&f); b && std::isfinite(b->lowerBound)) {
+      const double e = b->energy.total();
+      gaps.push_back(e > 0 ? std::max(0.0, (e - b->lowerBound) / e) : 0.0);
+    }
+  return gaps;
+}
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
+}
+
 // Pose sets of three to six poses (SolverKind::PoseSets): the pair columns hold the set's first two poses, then
 // pose_c, wc, pose_d, wd, ...; w0 = 1 - the sum of all weights.
 std::string poseSetLabelsCsvText(const Retargeter& r, const TakeSolution& solution) {
@@ -183,6 +199,15 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
     metrics.set("dense_rms_ratio", num(m.denseRmsDoNothing > 0 ? m.denseRms / m.denseRmsDoNothing : NAN));
     metrics.set("jitter_ratio", num(m.jitterRatio));
   }
+  if (const std::vector<double> gaps = frameGaps(s); !gaps.empty()) {
+    // The certificate (SolveParams::certify): how far BP's energy can be from each frame's optimum.
+    Json g = Json::object();
+    g.set("median", quantile(gaps, 0.5));
+    g.set("p90", quantile(gaps, 0.9));
+    g.set("max", quantile(gaps, 1.0));
+    g.set("frames", gaps.size());
+    metrics.set("optimality_gap", g);
+  }
   j.set("metrics", metrics);
   Json timings = Json::object();
   timings.set("unary_ms_per_frame", nf ? t.unaryMs / nf : 0.0);
@@ -291,6 +316,10 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
     pf.set("unary", e.unary);
     pf.set("temporal", e.temporal);
     pf.set("spatial", e.spatial);
+    if (const BpFrame* b = std::get_if<BpFrame>(&s.frames[f]); b && std::isfinite(b->lowerBound)) {
+      pf.set("lower_bound", b->lowerBound);
+      pf.set("gap", e.total() > 0 ? std::max(0.0, (e.total() - b->lowerBound) / e.total()) : 0.0);
+    }
     if (f < static_cast<int>(m.frameFlips.size())) pf.set("flips", m.frameFlips[f]);
     if (f < static_cast<int>(m.framePoses.size())) pf.set("poses", m.framePoses[f]);
     if (f < static_cast<int>(m.frameActivePoses.size())) pf.set("active_poses", m.frameActivePoses[f]);
@@ -338,6 +367,10 @@ std::string summaryText(const Retargeter& r, const TakeSolution& s, const Evalua
            fmt("%.3g", s.params.kt * absolute / c.rigSigma2()) + " in method.md's rig units)\n";
   }
   out += "  marker RMS          " + fmt("%.5g", m.markerRms) + " rig units\n";
+  if (const std::vector<double> gaps = frameGaps(s); !gaps.empty())
+    out += "  optimality gap      (E - lower bound) / E per frame: median " + fmt("%.3g", quantile(gaps, 0.5)) +
+           ", 90% " + fmt("%.3g", quantile(gaps, 0.9)) + ", max " + fmt("%.3g", quantile(gaps, 1.0)) + " (" +
+           std::to_string(gaps.size()) + " frames, tree decomposition)\n";
   if (s.params.solver == SolverKind::Global) out += regularisationLine(s);
   if (std::isfinite(m.heldoutMarkerRms)) {
     out += "  held-out marker RMS " + fmt("%.5g", m.heldoutMarkerRms) + " rig units";

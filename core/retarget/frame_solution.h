@@ -10,6 +10,7 @@
 // blending, curves and metrics read the kind's own weights (Retargeter::blendFrame, poseCurves).
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <variant>
 
@@ -52,6 +53,8 @@ struct BpFrame {
   FeatureWeights pairs;  ///< per feature: the label and its fitted (or refitted) weights
   EnergyTerms energy;    ///< method.md's frame energy of the labels
   BpFrameStats bp;       ///< sweeps, convergence, messages sent
+  /// With SolveParams::certify: a lower bound on the frame's optimal energy (tree_bound.h; NaN when not computed).
+  double lowerBound = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// SolverKind::Global: one weight per pose for the whole face.

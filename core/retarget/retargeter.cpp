@@ -261,7 +261,13 @@ FrameSolution Retargeter::solvePairFrame(int frame, const FrameSolution* previou
   const EnergyTerms energy =
       frameEnergy(labels(), graph_, costs->unary.data(), pairs.labels, prevLabels, params.ks, params.kt);
   if (params.solver == SolverKind::Independent) return IndependentFrame{std::move(pairs), energy};
-  return BpFrame{std::move(pairs), energy, stats};
+  BpFrame out{std::move(pairs), energy, stats};
+  if (params.certify) {
+    const TreeBound& tb = treeBound_.get([&] { return std::make_unique<TreeBound>(labels(), graph_); });
+    out.lowerBound =
+        tb.bound(costs->unary.data(), prevLabels, params.ks, params.kt, energy.total(), params.bound).bound;
+  }
+  return out;
 }
 
 void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor) {

@@ -33,6 +33,7 @@
 #include "core/retarget/pose_set_solver.h"
 #include "core/retarget/unary_cache.h"
 #include "core/solve/bp_solver.h"
+#include "core/solve/tree_bound.h"
 #include "core/solve/visitor.h"
 #include "core/util/lazy.h"
 
@@ -68,6 +69,10 @@ struct SolveParams {
   GlobalSolveOptions global;  ///< SolverKind::Global: temporal weight, regularisation, bounds, active-pose threshold
   PoseSetOptions sets;        ///< SolverKind::PoseSets: set size, candidates, weight domain
   BlendRefitOptions refit;    ///< any local solver: re-solve the chosen sets' weights so the blend fits (off)
+  /// SolverKind::Bp: also compute a lower bound on each frame's optimum (tree_bound.h), a certificate of how far
+  /// BP's energy can be from optimal. Costs ~10-50x the BP solve on 100 markers; off by default.
+  bool certify = false;
+  LowerBoundOptions bound;  ///< its subgradient iterations and stopping gap
 };
 
 struct TakeSolution {
@@ -200,6 +205,7 @@ class Retargeter {
   Lazy<PoseSetSolver> poseSets_;
   Lazy<PoseSetBlender> setBlender_;
   Lazy<BlendRefit> refit_;
+  Lazy<TreeBound> treeBound_;  ///< SolveParams::certify's spanning-forest cover of the graph
   struct CachedRegularisation {
     double temporal, lower, upper;
     std::shared_ptr<const GlobalRegularisationResult> result;
