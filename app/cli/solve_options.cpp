@@ -87,6 +87,11 @@ constexpr TextOption kPrune{"prune", "MODE",
 constexpr FlagOption kCertify{"certify",
                               "bp: a lower bound on each frame's optimal energy (spanning-tree dual decomposition), "
                               "reported as the optimality gap (E - LB) / E"};
+const ChoiceOption kSchedule{"schedule",
+                             "causal",
+                             {"causal", "take"},
+                             "bp: causal (the paper: each frame after the previous) or take (then lower the whole "
+                             "take's energy, temporal terms both ways, by passes over the frames)"};
 constexpr FlagOption kColdStart{"cold-start", "start every frame's BP from zero messages (default: warm start)"};
 const ChoiceOption kWeights{
     "weights", "simplex", {"simplex", "box"}, "pose weights: convex with the neutral (paper) or each in [0, 1]"};
@@ -147,6 +152,7 @@ void declareSolveOptions(CLI::App& app, SolveOptionValues& v) {
   add(app, kColdStart, v.coldStart);
   add(app, kPrune, v.prune);
   add(app, kCertify, v.certify);
+  add(app, kSchedule, v.schedule);
   v.weightsOption = add(app, kWeights, v.weights);
   add(app, kGraph, v.graph);
   add(app, kK, v.k);
@@ -183,6 +189,7 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
   job.params.bp.tolerance = v.tolerance;
   job.params.bp.warmStart = !v.coldStart;
   job.params.certify = v.certify;
+  job.params.schedule = core::kScheduleNames.parse(v.schedule.empty() ? "causal" : v.schedule);
   {
     const std::string mode = v.prune.empty() ? "off" : v.prune;
     long cap = 0;

@@ -30,7 +30,7 @@ struct SolveOptionValues {
   double maxMemoryGb = 0;   ///< --max-memory, in GB (core::Limits)
   int setSize = 0, setCandidates = 0, k = 0, compensate = 0, holdout = 0, threads = 0;
   bool refit = false, coldStart = false, dense = false, consensus = false, noStabilize = false, certify = false;
-  std::string weights, graph, blend, prune;
+  std::string weights, graph, blend, prune, schedule;
   CLI::Option* weightsOption = nullptr;  ///< --weights given (it then also sets the pose-set solver's domain)
 };
 

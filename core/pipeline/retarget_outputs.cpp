@@ -172,6 +172,7 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   j.set("tool", "blendmap");
   j.set("solver", solverName(s.params.solver));
   j.set("ks", s.params.ks);
+  if (s.params.solver == SolverKind::Bp) j.set("schedule", kScheduleNames.str(s.params.schedule));
   j.set("kt", s.params.kt);
   j.set("frames", nf);
   j.set("features", r.numFeatures());
@@ -190,6 +191,12 @@ Json reportJson(const Retargeter& r, const TakeSolution& s, const Evaluation& ev
   metrics.set("active_poses_per_frame", num(m.activePosesPerFrame));
   metrics.set("active_pose_weight", kActivePoseWeight);
   metrics.set("curve_fit_rms", num(ev.curveFitRms));
+  if (s.params.solver == SolverKind::Bp || s.params.solver == SolverKind::Independent) {
+    // The whole take's energy: the frames' causal energies (each temporal term once, against the previous frame).
+    double takeEnergy = 0.0;
+    for (const FrameSolution& f : s.frames) takeEnergy += f.energy().total();
+    metrics.set("take_energy", takeEnergy);
+  }
   if (std::isfinite(m.heldoutMarkerRms)) metrics.set("heldout_marker_rms", m.heldoutMarkerRms);
   if (std::isfinite(m.heldoutMarkerRmsDoNothing))
     metrics.set("heldout_marker_rms_do_nothing", m.heldoutMarkerRmsDoNothing);

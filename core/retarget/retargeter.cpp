@@ -296,6 +296,78 @@ void Retargeter::solve(const SolveParams& params, TakeSolution& out, SolveVisito
     out.solveMs += msSince(t0);
     if (visitor && !visitor->frame(f, f + 1, numFrames())) throw Cancelled();
   }
+  if (params.solver == SolverKind::Bp && params.schedule == Schedule::Take && numFrames() > 1) {
+    auto t0 = Clock::now();
+    refineTake(run, out, visitor);
+    out.solveMs += msSince(t0);
+  }
+}
+
+void Retargeter::refineTake(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor) {
+  // Block coordinate descent on the whole-take energy: frame f's labels are re-solved by BP with both temporal
+  // terms, theta_f(l) = R_f(l) + k_t S(l, t_{f-1}) + k_t S(l, t_{f+1}), the neighbouring frames held, and kept only
+  // if they lower that frame's share of the take energy (its unary, spatial and two temporal terms), so the take
+  // energy never rises and ends at or below the causal solve's.
+  const int nf = numFrames(), F = numFeatures(), L = labels().size();
+  std::vector<float> unary(static_cast<size_t>(F) * L);
+  std::unique_ptr<BpSolver> bp = makeBpSolver(params.bp);
+  static const std::vector<int> none;
+  auto localEnergy = [&](const float* u, const std::vector<int>& t, const std::vector<int>& before) {
+    // frameEnergy's temporal term is against `before`; the term to the next frame is folded into u.
+    return frameEnergy(labels(), graph_, u, t, before, params.ks, params.kt).total();
+  };
+  std::vector<int> candidate;
+  for (int pass = 0; pass < params.takePasses; ++pass) {
+    const bool backward = pass % 2 == 0;
+    int changed = 0;
+    for (int k = 0; k < nf; ++k) {
+      const int f = backward ? nf - 1 - k : k;
+      auto costs = frameCosts(f);
+      const std::vector<int>& before = f > 0 ? out.frames[f - 1].pairs().labels : none;
+      const std::vector<int>* after = f + 1 < nf ? &out.frames[f + 1].pairs().labels : nullptr;
+      std::copy(costs->unary.begin(), costs->unary.end(), unary.begin());
+      if (after && params.kt != 0.0)
+        for (int i = 0; i < F; ++i)
+          for (int l = 0; l < L; ++l)
+            unary[static_cast<size_t>(i) * L + l] +=
+                static_cast<float>(params.kt) * static_cast<float>(labels().distance(l, (*after)[i]));
+      const std::vector<int>& current = out.frames[f].pairs().labels;
+      BpFrameStats stats = bp->solveFrame(unary.data(), before, params.ks, params.kt, candidate, visitor, f);
+      if (candidate == current ||
+          localEnergy(unary.data(), candidate, before) >= localEnergy(unary.data(), current, before) - 1e-9)
+        continue;
+      ++changed;
+      FeatureWeights pairs;
+      pairs.labels = candidate;
+      fitPairWeights(*costs, f > 0 ? &out.frames[f - 1] : nullptr, pairs);
+      const EnergyTerms energy =
+          frameEnergy(labels(), graph_, costs->unary.data(), pairs.labels, before, params.ks, params.kt);
+      out.frames[f] = BpFrame{std::move(pairs), energy, stats};
+      // The next frame's causal energy terms are against this frame's labels: keep them consistent.
+      if (after) {
+        auto next = frameCosts(f + 1);
+        BpFrame& n = std::get<BpFrame>(out.frames[f + 1]);
+        n.energy = frameEnergy(labels(), graph_, next->unary.data(), n.pairs.labels, candidate, params.ks, params.kt);
+      }
+    }
+    if (visitor && !visitor->frame(nf - 1, nf, nf)) throw Cancelled();
+    if (changed == 0) break;
+  }
+}
+
+double Retargeter::takeEnergy(const TakeSolution& solution) {
+  double total = 0.0;
+  static const std::vector<int> none;
+  for (int f = 0; f < static_cast<int>(solution.frames.size()); ++f) {
+    const FrameSolution& s = solution.frames[f];
+    if (!std::holds_alternative<BpFrame>(s) && !std::holds_alternative<IndependentFrame>(s))
+      return std::numeric_limits<double>::quiet_NaN();
+    auto costs = frameCosts(f);
+    total += frameEnergy(labels(), graph_, costs->unary.data(), s.pairs().labels,
+                         f > 0 ? solution.frames[f - 1].pairs().labels : none, solution.params.ks, solution.params.kt)
+                 .total();
+  }
+  return total;
 }
 
 TakeSolution Retargeter::solve(const SolveParams& params, SolveVisitor* visitor) {

@@ -60,6 +60,11 @@ struct RetargetSetup {
   int threads = 0;
 };
 
+/// How a take's frames are solved (SolveParams::schedule).
+enum class Schedule { Causal, Take };
+inline constexpr EnumNames<Schedule, 2> kScheduleNames{"schedule",
+                                                       {{{Schedule::Causal, "causal"}, {Schedule::Take, "take"}}}};
+
 /// What may change between solves.
 struct SolveParams {
   SolverKind solver = SolverKind::Bp;
@@ -73,6 +78,12 @@ struct SolveParams {
   /// BP's energy can be from optimal. Costs ~10-50x the BP solve on 100 markers; off by default.
   bool certify = false;
   LowerBoundOptions bound;  ///< its subgradient iterations and stopping gap
+  /// SolverKind::Bp: Causal = the paper's frame-by-frame solve (each frame sees only the previous one); Take = the
+  /// whole take's energy (temporal terms to both neighbouring frames) lowered after the causal solve by block
+  /// coordinate descent over frames (see Retargeter::solve).
+  Schedule schedule = Schedule::Causal;
+  /// Schedule::Take: passes over the frames (alternately backward and forward) after the causal solve.
+  int takePasses = 4;
 };
 
 struct TakeSolution {
@@ -149,6 +160,10 @@ class Retargeter {
   /// (also during the global solve's cross-validation, which asks visitor->sweep(-1, ...)).
   void solve(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor = nullptr);
   TakeSolution solve(const SolveParams& params, SolveVisitor* visitor = nullptr);
+  /// The whole take's energy of a solution: sum over frames of unary + k_s spatial, plus k_t times the label changes
+  /// between consecutive frames, each counted once (method.md's causal frame energies summed). Pair solvers only
+  /// (NaN otherwise).
+  double takeEnergy(const TakeSolution& solution);
 
   /// The blended mesh of one solved frame (#V by 3).
   Eigen::MatrixXd blendFrame(const FrameSolution& frame) const;
@@ -179,6 +194,8 @@ class Retargeter {
   /// The pose pairs' weights fitted to the frame's costs (held from `previous` where the patch saw nothing).
   void fitPairWeights(const FrameCosts& costs, const FrameSolution* previous, FeatureWeights& pairs) const;
   /// BP or independent labels, their weights and energy.
+  /// Schedule::Take's passes over a causal pair solution (see solve()).
+  void refineTake(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor);
   FrameSolution solvePairFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
                                SolveVisitor* visitor);
   FrameSolution solveGlobalFrame(int frame, const FrameSolution* previous, const SolveParams& params) const;
