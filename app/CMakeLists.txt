@@ -12,7 +12,8 @@ add_library(blendmap::options ALIAS blendmap_options)
 target_link_libraries(blendmap_options PUBLIC blendmap::core CLI11::CLI11)
 
 # The `blendmap` command line.
-file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/batch/*.cpp)
 add_executable(blendmap ${CLI_SOURCES})
 target_link_libraries(blendmap PRIVATE blendmap::options blendmap::core blendmap::palette)
 

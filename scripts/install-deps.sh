@@ -12,6 +12,7 @@ packages=(
   blender python3-numpy  # tests/core/blender_import_test.cpp imports our .glb with Blender's glTF add-on
   xvfb xauth ccache
   clang libclang-rt-dev  # the sanitizer build and the fuzzers (issue 10): clang, ASan/UBSan/libFuzzer runtimes
+  slurm-wlm munge        # tests/core/slurm_batch_test.cpp runs a throwaway one-node cluster (issue 15)
 )
 
 # tests/core/gltf_validator_test.cpp runs Khronos' glTF-Validator (npm) with node: Debian's nodejs and npm, unless a

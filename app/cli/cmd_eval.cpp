@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "app/cli/commands.h"
+#include "app/cli/progress.h"
+#include "app/cli/rig_cache_options.h"
 #include "app/eval/eval_figures.h"
 #include "app/eval/eval_report.h"
 #include "app/eval/eval_takes.h"
@@ -65,7 +67,9 @@ int runEval(const std::vector<std::string>& args) {
       featuredList);
   add(a, FlagOption{"no-figures", "write the tables only"}, noFigures);
   add(a, TextOption{"out", "DIR", "output folder for the tables, CSV and plots"}, outDir);
-  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  add(a, FlagOption{"quiet", "print nothing but errors (no progress either)"}, quiet);
+  RigCacheValues cache;
+  declareRigCacheOptions(a, cache);
   if (!parseCommandLine(a, args)) return 0;
   for (const char* name : {"out", "rig"}) require(a, name);
   std::vector<EvalVariant> variants = !variantsPath.empty() ? readVariants(variantsPath) : defaultVariants();
@@ -86,7 +90,12 @@ int runEval(const std::vector<std::string>& args) {
     return false;
   };
 
-  const auto sharedRig = std::make_shared<const core::Rig>(core::loadRig(rigPath));
+  ProgressReporter progress("eval", "runs", quiet);
+  core::RigLoadOptions rigOptions;
+  rigOptions.progress = [&](int done, int total) {
+    return progress.update(0, 1, "loading rig " + std::to_string(done) + "/" + std::to_string(total));
+  };
+  const auto sharedRig = std::make_shared<const core::Rig>(core::loadRigCached(rigPath, rigOptions, cache.options()));
   const core::Rig& rig = *sharedRig;
   std::vector<EvalTake> takes;
   if (!livelink.empty()) {
@@ -113,6 +122,7 @@ int runEval(const std::vector<std::string>& args) {
   if (takes.empty()) throw core::Error("blendmap eval: no takes (give --livelink, --animface or --take)");
   core::prepareOutputFolder(outDir);  // a clear error now (read-only, not a folder), not after the runs
   std::vector<EvalRun> all;
+  const double totalRuns = static_cast<double>(takes.size() * variants.size());
   for (const auto& t : takes) {
     std::vector<EvalRun> runs;
     std::vector<PoseSetPanel> panels;
@@ -120,6 +130,7 @@ int runEval(const std::vector<std::string>& args) {
     const bool figures = !noFigures;
     const int first = 0, last = rig.numVertices() > 9408 ? 9408 : rig.numVertices() - 1;  // ICT-FaceKit: face area
     for (const auto& v : variants) {
+      progress.update(static_cast<double>(all.size() + runs.size()), totalRuns, t.name + " " + v.name);
       EvalRun r = runEvalVariant(sharedRig, t, v, [&](const core::Retargeter& rt, const core::TakeSolution& sol) {
         if (!figures) return;
         const int frame = expressiveFrame(rt);
@@ -128,6 +139,8 @@ int runEval(const std::vector<std::string>& args) {
             {v.name, renderPoseSets(rt, sol, frame, first, last,
                                     v.name + " (frame " + std::to_string(t.take->frameNumbers[frame]) + ")")});
       });
+      progress.update(static_cast<double>(all.size() + runs.size() + 1), totalRuns, t.name + " " + v.name);
+      progress.clear();
       if (!quiet) {
         std::cout << t.name << "  " << v.name << ": ";
         if (!r.error.empty())
@@ -177,6 +190,7 @@ int runEval(const std::vector<std::string>& args) {
     }
     all.insert(all.end(), runs.begin(), runs.end());
   }
+  progress.finish("finished " + std::to_string(all.size()) + " runs");
   core::writeFileAtomic(outDir + "/runs.csv", runsCsv(all));
   if (std::all_of(all.begin(), all.end(), [](const EvalRun& r) { return !r.error.empty(); }))
     throw core::Error("blendmap eval: every variant failed (the errors are in " + outDir + "/runs.csv)");

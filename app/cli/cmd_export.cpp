@@ -5,6 +5,8 @@
 
 #include "app/cli/commands.h"
 #include "app/cli/export_formats.h"
+#include "app/cli/progress.h"
+#include "app/cli/rig_cache_options.h"
 #include "app/options/command_line.h"
 #include "app/options/option_spec.h"
 #include "core/export/retarget_folder.h"
@@ -41,13 +43,23 @@ int runExport(const std::vector<std::string>& args) {
   add(a, ChoiceOption{"format", "", core::dccExportFormats(), "what to write"}, format);
   add(a, TextOption{"out", "PATH", "output file"}, out);
   declareExportSettings(a, settings);
-  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  add(a, FlagOption{"quiet", "print nothing but errors (no progress either)"}, quiet);
+  RigCacheValues cache;
+  declareRigCacheOptions(a, cache);
   if (!parseCommandLine(a, args)) return 0;
   for (const char* name : {"from", "rig", "format", "out"}) require(a, name);
   const auto t0 = std::chrono::steady_clock::now();
+  ProgressReporter progress("export", "%", quiet);
+  progress.update(0, 100, "reading " + from);
   const core::RetargetFolder folder = core::readRetargetFolder(from);  // a wrong folder fails before the rig loads
-  const core::Rig rig = core::loadRig(rigPath);
+  core::RigLoadOptions rigOptions;
+  rigOptions.progress = [&](int done, int total) {
+    return progress.update(10.0 + 50.0 * done / total, 100, "loading rig");
+  };
+  const core::Rig rig = core::loadRigCached(rigPath, rigOptions, cache.options());
+  progress.update(60, 100, "writing " + format);
   const std::string what = core::exportRetargetFolder(folder, rig, format, out, settings);
+  progress.finish();
   if (!quiet)
     std::printf("blendmap export: wrote %s (%s) in %.0f ms\n", out.c_str(), what.c_str(),
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

@@ -4,6 +4,8 @@
 
 #include "app/cli/commands.h"
 #include "app/cli/export_formats.h"
+#include "app/cli/progress.h"
+#include "app/cli/rig_cache_options.h"
 #include "app/cli/solve_options.h"
 #include "app/options/command_line.h"
 #include "core/export/retarget_folder.h"
@@ -43,7 +45,9 @@ int runRetarget(const std::vector<std::string>& args) {
                  "export`; result.glb, result.anim, result_livelink.csv, result.mdd)"},
       exports);
   declareExportSettings(a, exportSettings);
-  add(a, FlagOption{"quiet", "print nothing but errors"}, quiet);
+  add(a, FlagOption{"quiet", "print nothing but errors (no progress either)"}, quiet);
+  RigCacheValues cache;
+  declareRigCacheOptions(a, cache);
   SolveOptionValues solve;
   declareSolveOptions(a, solve);
   if (!parseCommandLine(a, args)) return 0;
@@ -62,7 +66,11 @@ int runRetarget(const std::vector<std::string>& args) {
     if (std::find(formats.begin(), formats.end(), "glb") == formats.end())
       throw UsageError("--split shapes go into the glb: add glb to --export");
   }
+  job.rigCache = cache.options();
+  ProgressReporter progress("retarget", "%", quiet);
+  job.progress = [&](double x, const std::string& stage) { return progress.update(100.0 * x, 100.0, stage); };
   core::RetargetResult r = core::runRetargetJob(job);
+  progress.finish();
   if (!quiet) {
     std::cout << r.summary;
     std::cout << "  wrote               " << job.outDir << "/{labels.csv, curves.csv, mesh.pc2, report.json}\n";
@@ -70,7 +78,7 @@ int runRetarget(const std::vector<std::string>& args) {
   if (!formats.empty()) {
     // The results are in place; each export is written atomically beside them (a failed one leaves them intact).
     const core::RetargetFolder folder = core::readRetargetFolder(job.outDir);
-    const core::Rig rig = core::loadRig(job.rigPath);
+    const core::Rig rig = core::loadRigCached(job.rigPath, {}, job.rigCache);
     for (const std::string& f : formats) {
       const std::string path = job.outDir + "/" + core::dccExportFileName(f);
       core::DccExportSettings settings = exportSettings;

@@ -15,5 +15,6 @@ int runEval(const std::vector<std::string>& args);
 int runFitMap(const std::vector<std::string>& args);
 int runExport(const std::vector<std::string>& args);
 int runMap(const std::vector<std::string>& args);
+int runBatch(const std::vector<std::string>& args);
 
 }  // namespace blendmap::app

@@ -27,6 +27,8 @@ const Command kCommands[] = {
      blendmap::app::runFitMap},
     {"export", "write a retarget's results for DCC tools: glTF with morph targets, Maya .anim, Live Link CSV, MDD",
      blendmap::app::runExport},
+    {"batch", "retarget many takes (a manifest, folder or glob): resumable, one rig load, summary; Slurm shards",
+     blendmap::app::runBatch},
     {"map", "marker maps: `map convert` carries a map from one export of a face to another by position",
      blendmap::app::runMap},
 };

@@ -94,6 +94,19 @@ RigFiles filesFromManifest(const std::string& manifest) {
 }
 }  // namespace
 
+std::vector<std::string> rigSourceFiles(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path + ": rig not found (give a folder of OBJs, a rig.json or a .glb)");
+  if ((isGltfPath(path) || isFbxPath(path)) && !fs::is_directory(path, ec)) return {path};
+  const bool folder = fs::is_directory(path, ec);
+  RigFiles files = folder ? filesFromFolder(path) : filesFromManifest(path);
+  std::vector<std::string> out;
+  if (!folder) out.push_back(path);
+  out.push_back(files.neutral);
+  out.insert(out.end(), files.posePaths.begin(), files.posePaths.end());
+  return out;
+}
+
 Rig loadRig(const std::string& path, const RigLoadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": rig not found (give a folder of OBJs, a rig.json or a .glb)");

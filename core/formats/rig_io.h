@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/formats/rig.h"
 #include "core/util/limits.h"
@@ -28,6 +29,11 @@ struct RigLoadOptions {
 /// Loads a rig folder or manifest. Throws Error with a message naming the file at fault. Non-manifold and
 /// degenerate faces are not an error: they are counted in Rig::meshDefects.
 Rig loadRig(const std::string& path, const RigLoadOptions& options = {});
+
+/// Every file loadRig(path) reads, in the order it reads them: the manifest (if any), the neutral and the poses, or
+/// the one glTF/FBX file. What the rig cache (rig_cache.h) hashes. Throws Error as loadRig does for a bad folder or
+/// manifest.
+std::vector<std::string> rigSourceFiles(const std::string& path);
 
 /// Writes the rig as a folder of OBJs (neutral as `<neutralName>.obj`, which contains "neutral") plus a rig.json.
 void saveRig(const Rig& rig, const std::string& folder);

@@ -112,7 +112,7 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   rigOptions.progress = [&](int done, int total) {
     return !job.progress || job.progress(0.3 * done / total, "loading rig");
   };
-  auto rig = std::make_shared<const Rig>(loadRig(job.rigPath, rigOptions));
+  auto rig = job.rig ? job.rig : std::make_shared<const Rig>(loadRigCached(job.rigPath, rigOptions, job.rigCache));
   progress(0.3, "loading take");
   TakeLoadOptions takeOptions;
   takeOptions.fps = job.fps;
@@ -153,6 +153,8 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   progress(0.85, "writing");
   // The marker map as report.json states it: which file, and for a map by position how far markers snapped.
   Json extra = Json::object();
+  if (job.reportExtra.isObject())
+    for (const auto& [key, value] : job.reportExtra.asObject()) extra.set(key, value);
   if (!job.mapPath.empty()) {
     Json m = Json::object();
     m.set("source", map.source);

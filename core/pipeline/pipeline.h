@@ -7,9 +7,11 @@
 // Outputs are staged and moved into place only when every file is complete (util/atomic_file.h).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/formats/rig_cache.h"
 #include "core/pipeline/evaluation.h"
 #include "core/pipeline/retarget_outputs.h"
 #include "core/retarget/retargeter.h"
@@ -18,7 +20,11 @@
 namespace blendmap::core {
 
 struct RetargetJob {
-  std::string rigPath;    ///< rig folder or rig.json
+  std::string rigPath;  ///< rig folder or rig.json
+  /// The rig already loaded from rigPath (a batch shares one load among its takes); null: loaded here.
+  std::shared_ptr<const Rig> rig;
+  /// Where a rig loaded here is cached (formats/rig_cache.h); an empty folder: no cache.
+  RigCacheOptions rigCache;
   std::string takePath;   ///< CSV, TRC or another registered take format
   std::string mapPath;    ///< marker map CSV (empty: markers named v<index>)
   std::string truthPath;  ///< optional truth PC2 (dense RMS, jitter)
@@ -31,6 +37,8 @@ struct RetargetJob {
   int holdout = 0;
   RetargetSetup setup;
   SolveParams params;
+  /// Members added to report.json's top level (an object, or null for none), e.g. batch's input hash.
+  Json reportExtra;
   /// Progress over the whole job, 0..1, with a stage name; return false to cancel.
   std::function<bool(double, const std::string&)> progress;
 };

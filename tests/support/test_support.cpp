@@ -40,6 +40,25 @@ std::string TempDir::write(const std::string& name, const std::string& text) con
   return path;
 }
 
+namespace {
+// The CLI caches parsed rigs (core/formats/rig_cache.h) in ~/.cache/blendmap by default; tests must not write
+// there. Unless the caller chose a folder, every test process (and the CLIs it runs) uses its own, removed at exit.
+struct TestRigCache {
+  std::filesystem::path dir;
+  TestRigCache() {
+    if (std::getenv("BLENDMAP_CACHE_DIR")) return;
+    std::random_device rd;
+    dir = std::filesystem::temp_directory_path() /
+          ("blendmap-test-rig-cache-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    ::setenv("BLENDMAP_CACHE_DIR", dir.c_str(), 1);
+  }
+  ~TestRigCache() {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+  }
+} testRigCache;
+}  // namespace
+
 CommandResult runCommand(const std::string& command) {
   CommandResult r;
   std::string full = command + " 2>&1";
