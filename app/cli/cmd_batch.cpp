@@ -266,11 +266,13 @@ int runBatch(const std::vector<std::string>& args) {
           report(0.0, "loading rig");
           core::RigLoadOptions rigOptions;
           rigOptions.limits = job.limits;
+          core::RigCacheOptions keyed = rigCache;
+          keyed.key = rigKeys[t.rigPath];  // hashed already for the input hash
           core::RigCacheStatus cacheStatus;
           const auto tRig = Clock::now();
           try {
             loadedRig =
-                std::make_shared<const core::Rig>(core::loadRigCached(t.rigPath, rigOptions, rigCache, &cacheStatus));
+                std::make_shared<const core::Rig>(core::loadRigCached(t.rigPath, rigOptions, keyed, &cacheStatus));
             if (!quiet) {
               progress.clear();
               std::cout << "batch: loaded rig " << t.rigPath << " in "

@@ -1,5 +1,6 @@
 #include "core/formats/rig_cache.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -121,11 +122,19 @@ Rig rigOfPayload(const char* p, size_t n) {
 }
 
 std::string fileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return std::move(s).str();
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return {};
+  std::string bytes;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long size = std::ftell(f);
+    if (size > 0) {
+      bytes.resize(static_cast<size_t>(size));
+      std::rewind(f);
+      bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f));
+    }
+  }
+  std::fclose(f);
+  return bytes;
 }
 
 /// The rig in a cache entry, or an empty optional with the reason it cannot be trusted.
@@ -210,7 +219,7 @@ Rig loadRigCached(const std::string& path, const RigLoadOptions& options, const 
   std::error_code ec;
   const bool gltfText = fileExtension(path) == "gltf" && !fs::is_directory(path, ec);
   if (cache.dir.empty() || gltfText) return loadRig(path, options);
-  const uint64_t key = contentKey(path);
+  const uint64_t key = cache.key.size() == 16 ? std::stoull(cache.key, nullptr, 16) : contentKey(path);
   st.file = (fs::path(cache.dir) / ("rig-" + hashHex(key) + ".bin")).string();
   if (fs::exists(st.file, ec)) {
     Rig rig;

@@ -22,6 +22,9 @@ namespace blendmap::core {
 struct RigCacheOptions {
   /// Cache folder (created when needed). Empty: no cache, loadRigCached is loadRig.
   std::string dir;
+  /// The rig's rigContentKey when the caller has computed it already (a batch hashes its inputs), so the files are
+  /// not hashed twice; empty: computed here.
+  std::string key;
 };
 
 /// What loadRigCached did, for messages and tests.

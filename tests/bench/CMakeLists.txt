@@ -7,7 +7,8 @@ add_executable(blendmap-bench
   bench_data.cpp
   bench_causal.cpp
   bench_dense.cpp
-  bench_mesh.cpp)
+  bench_mesh.cpp
+  bench_rig_cache.cpp)
 target_include_directories(blendmap-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blendmap-bench PRIVATE blendmap::core benchmark::benchmark)
 target_compile_definitions(blendmap-bench PRIVATE BLENDMAP_SHARED_DATA="${BLENDMAP_ROOT}/../shared/data")

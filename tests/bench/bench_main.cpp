@@ -167,6 +167,13 @@ void printSummary(const std::string& loadBefore) {
        1000.0 *
            std::max(1.0, R.has("BM_DenseFrameOneThread") ? R.medianCounter("BM_DenseFrameOneThread", "frames") : 1.0),
        "s ");
+  line("ICT-FaceKit rig load, cold: parse 58 OBJs (loadRig)", "BM_RigLoadObjCold", 1.0, "ms");
+  line("ICT-FaceKit rig load, warm rig cache (hash files + read entry)", "BM_RigLoadCacheWarm", 1.0, "ms");
+  line("  of which the content key (hash of the rig's 143 MB)", "BM_RigContentKey", 1.0, "ms");
+  if (R.has("BM_RigLoadObjCold") && R.has("BM_RigLoadCacheWarm"))
+    std::printf("  %-58s %10.1fx wall %10.1fx cpu\n", "  ratio cold / warm",
+                R.medianRealMs("BM_RigLoadObjCold") / R.medianRealMs("BM_RigLoadCacheWarm"),
+                R.medianCpuMs("BM_RigLoadObjCold") / R.medianCpuMs("BM_RigLoadCacheWarm"));
   for (const auto& [k, v] : R.notes()) std::printf("  %-58s %14.6g\n", k.c_str(), v);
 }
 

@@ -36,7 +36,7 @@ void expectSameRig(const core::Rig& a, const core::Rig& b) {
 struct Fixture {
   test::TempDir dir{"blendmap-rigcache"};
   std::string rig = test::writeTinyRig(dir.str("rig"));
-  core::RigCacheOptions cache{dir.str("cache")};
+  core::RigCacheOptions cache{dir.str("cache"), ""};
 };
 
 core::Rig load(const Fixture& f, RigCacheStatus& st) {
@@ -136,7 +136,7 @@ TEST(RigCache, DisabledOrUnwritableCacheStillLoads) {
   EXPECT_EQ(st.outcome, Outcome::Disabled);
   expectSameRig(a, core::loadRig(f.rig));
   const std::string file = f.dir.write("not_a_folder", "x");
-  const core::Rig b = core::loadRigCached(f.rig, {}, core::RigCacheOptions{file + "/cache"}, &st);
+  const core::Rig b = core::loadRigCached(f.rig, {}, core::RigCacheOptions{file + "/cache", ""}, &st);
   EXPECT_FALSE(st.written);
   expectSameRig(b, core::loadRig(f.rig));
   // A broken rig is the rig's error, not the cache's.
