@@ -4,8 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <memory>
 
 #include "core/formats/gltf_rig.h"
 #include "core/util/atomic_file.h"
@@ -37,45 +36,54 @@ class Writer {
   std::string out;
 };
 
-/// Reads what Writer wrote; every read is bounds-checked and throws a plain std::runtime_error (never shown to the
-/// user: it only means "rebuild").
+/// Reads what Writer wrote from a file, hashing every byte it reads; every read is bounds-checked against the
+/// payload's size and throws a plain std::runtime_error (never shown to the user: it only means "rebuild"). Reading
+/// straight into the rig's matrices (no copy of the whole entry) keeps a warm load to one pass over its bytes.
 class Reader {
  public:
-  Reader(const char* p, size_t n) : p_(p), end_(p + n) {}
+  Reader(std::FILE* f, uint64_t bytes) : f_(f), left_(bytes) {}
   template <class T>
   T pod() {
     T v;
-    need(sizeof(T));
-    std::memcpy(&v, p_, sizeof(T));
-    p_ += sizeof(T);
+    bytes(&v, sizeof(T));
     return v;
   }
   void bytes(void* dst, size_t n) {
-    need(n);
-    std::memcpy(dst, p_, n);
-    p_ += n;
+    if (n > left_) throw std::runtime_error("truncated");
+    if (n && std::fread(dst, 1, n, f_) != n) throw std::runtime_error("truncated");
+    hash_.add(dst, n);
+    left_ -= n;
   }
   std::string text() {
     const uint64_t n = pod<uint64_t>();
-    need(n);
-    std::string s(p_, n);
-    p_ += n;
+    if (n > left_) throw std::runtime_error("truncated");
+    std::string s(n, '\0');
+    bytes(s.data(), n);
     return s;
   }
   /// A count of items of `itemBytes` each that must still fit in the remaining bytes.
   uint64_t count(size_t itemBytes) {
     const uint64_t n = pod<uint64_t>();
-    if (itemBytes && n > static_cast<uint64_t>(end_ - p_) / itemBytes) throw std::runtime_error("truncated");
+    if (itemBytes && n > left_ / itemBytes) throw std::runtime_error("truncated");
     return n;
   }
-  bool atEnd() const { return p_ == end_; }
+  bool atEnd() const { return left_ == 0; }
+  /// Reads (and hashes) whatever is left, so that the payload's hash can be checked after a failed parse.
+  void drain() {
+    char buf[1 << 16];
+    while (left_) {
+      const size_t n = std::fread(buf, 1, std::min<uint64_t>(left_, sizeof buf), f_);
+      if (n == 0) return;
+      hash_.add(buf, n);
+      left_ -= n;
+    }
+  }
+  uint64_t hash() const { return hash_.value(); }
 
  private:
-  void need(uint64_t n) const {
-    if (n > static_cast<uint64_t>(end_ - p_)) throw std::runtime_error("truncated");
-  }
-  const char* p_;
-  const char* end_;
+  std::FILE* f_;
+  uint64_t left_;
+  ContentHash hash_;
 };
 
 std::string payloadOf(const Rig& rig) {
@@ -96,8 +104,7 @@ std::string payloadOf(const Rig& rig) {
   return std::move(w.out);
 }
 
-Rig rigOfPayload(const char* p, size_t n) {
-  Reader r(p, n);
+Rig rigOfPayload(Reader& r) {
   Rig rig;
   rig.neutralName = r.text();
   const uint64_t poses = r.count(8);
@@ -121,57 +128,61 @@ Rig rigOfPayload(const char* p, size_t n) {
   return rig;
 }
 
-std::string fileBytes(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return {};
-  std::string bytes;
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    if (size > 0) {
-      bytes.resize(static_cast<size_t>(size));
-      std::rewind(f);
-      bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f));
-    }
-  }
-  std::fclose(f);
-  return bytes;
-}
+/// Closes a FILE* when it goes.
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
 
-/// The rig in a cache entry, or an empty optional with the reason it cannot be trusted.
+/// The rig in a cache entry, or false with the reason it cannot be trusted.
 bool readEntry(const std::string& file, uint64_t key, Rig& rig, std::string& reason) {
-  const std::string bytes = fileBytes(file);
-  if (bytes.size() < kHeaderBytes) {
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(file.c_str(), "rb"));
+  if (!f || std::fseek(f.get(), 0, SEEK_END) != 0) {
+    reason = "unreadable";
+    return false;
+  }
+  const long fileSize = std::ftell(f.get());
+  std::rewind(f.get());
+  unsigned char header[kHeaderBytes];
+  if (fileSize < static_cast<long>(kHeaderBytes) || std::fread(header, 1, kHeaderBytes, f.get()) != kHeaderBytes) {
     reason = "truncated header";
     return false;
   }
-  Reader h(bytes.data(), kHeaderBytes);
-  char magic[8];
-  h.bytes(magic, 8);
-  if (std::memcmp(magic, kMagic, 8) != 0) {
+  auto field = [&](size_t offset, auto v) {
+    std::memcpy(&v, header + offset, sizeof v);
+    return v;
+  };
+  if (std::memcmp(header, kMagic, 8) != 0) {
     reason = "wrong magic";
     return false;
   }
-  if (h.pod<uint32_t>() != kVersion) {
+  if (field(8, uint32_t{}) != kVersion) {
     reason = "another format version";
     return false;
   }
-  h.pod<uint32_t>();
-  if (h.pod<uint64_t>() != key) {
+  if (field(16, uint64_t{}) != key) {
     reason = "key mismatch";
     return false;
   }
-  const uint64_t size = h.pod<uint64_t>(), hash = h.pod<uint64_t>();
-  if (size != bytes.size() - kHeaderBytes) {
-    reason = size > bytes.size() - kHeaderBytes ? "truncated" : "trailing bytes";
+  const uint64_t size = field(24, uint64_t{}), hash = field(32, uint64_t{});
+  const uint64_t actual = static_cast<uint64_t>(fileSize) - kHeaderBytes;
+  if (size != actual) {
+    reason = size > actual ? "truncated" : "trailing bytes";
     return false;
   }
-  const std::string_view payload(bytes.data() + kHeaderBytes, size);
-  if (hashBytes(payload) != hash) {
+  Reader r(f.get(), size);
+  std::string parseError;
+  try {
+    rig = rigOfPayload(r);
+  } catch (const std::exception& e) {
+    parseError = e.what();
+    r.drain();
+  }
+  if (r.hash() != hash) {
     reason = "payload hash mismatch";
     return false;
   }
   try {
-    rig = rigOfPayload(payload.data(), payload.size());
+    if (!parseError.empty()) throw std::runtime_error(parseError);
     rig.validate(file);
   } catch (const std::exception& e) {
     reason = std::string("inconsistent: ") + e.what();

@@ -2,6 +2,7 @@
 // or stale entry is detected, not trusted, and rebuilt. The oracle is loadRig itself on the same files.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -80,6 +81,14 @@ TEST(RigCache, DamagedEntriesAreRebuiltNeverTrusted) {
   version[8] ^= 1;
   key[16] ^= 1;
   payload[good.size() / 2] ^= 0x40;  // one bit of some vertex coordinate
+  // A payload whose hash is right but whose rig is not (a face index past the vertices, as a buggy writer might
+  // make): the hash is recomputed so that only Rig::validate can catch it.
+  std::string inconsistent = good;
+  const size_t lastFaceIndex = good.size() - 12 - 4;  // the payload ends with faceIndices, then three int32
+  const int32_t bad = 1 << 30;
+  std::memcpy(inconsistent.data() + lastFaceIndex, &bad, 4);
+  const uint64_t rehash = core::hashBytes(std::string_view(inconsistent).substr(40));  // the header is 40 bytes
+  std::memcpy(inconsistent.data() + 32, &rehash, 8);
   const std::vector<Damage> damages = {
       {"empty", "", "truncated header"},
       {"truncated in the header", good.substr(0, 20), "truncated header"},
@@ -89,13 +98,17 @@ TEST(RigCache, DamagedEntriesAreRebuiltNeverTrusted) {
       {"another version", version, "another format version"},
       {"another key", key, "key mismatch"},
       {"a flipped payload bit", payload, "payload hash mismatch"},
+      {"a consistent hash over an inconsistent rig", inconsistent, ""},
   };
   for (const Damage& d : damages) {
     SCOPED_TRACE(d.what);
     test::spit(entry, d.bytes);
     expectSameRig(load(f, st), parsed);
     EXPECT_EQ(st.outcome, Outcome::Rebuilt);
-    EXPECT_EQ(st.reason, d.reason);
+    if (*d.reason)
+      EXPECT_EQ(st.reason, d.reason);
+    else
+      EXPECT_EQ(st.reason.rfind("inconsistent: ", 0), 0u) << st.reason;
     EXPECT_EQ(test::slurp(entry), good) << "rebuilt entry is the original again";
     load(f, st);
     EXPECT_EQ(st.outcome, Outcome::Hit);
