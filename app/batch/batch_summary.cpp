@@ -37,11 +37,11 @@ std::vector<std::string> cells(const BatchRow& r) {
   const core::Json* total = timings ? timings->find("total_ms") : nullptr;
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%.2f", r.seconds);
-  std::string solveSeconds;
+  std::string retargetSeconds;
   if (total && total->isNumber()) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", total->asNumber() / 1000.0);
-    solveSeconds = b;
+    retargetSeconds = b;
   }
   return {r.name,
           r.status,
@@ -51,15 +51,15 @@ std::vector<std::string> cells(const BatchRow& r) {
           number(metric(r, "heldout_marker_rms")),
           number(metric(r, "label_flips")),
           number(metric(r, "poses_per_frame")),
-          solveSeconds,
+          retargetSeconds,
           seconds,
           r.take,
           r.error};
 }
 
 const std::vector<std::string> kColumns = {
-    "name",        "status",          "frames",        "solver",  "marker_rms", "heldout_marker_rms",
-    "label_flips", "poses_per_frame", "solve_seconds", "seconds", "take",       "error"};
+    "name",        "status",          "frames",           "solver",  "marker_rms", "heldout_marker_rms",
+    "label_flips", "poses_per_frame", "retarget_seconds", "seconds", "take",       "error"};
 
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;

@@ -20,8 +20,9 @@ struct BatchRow {
   double seconds = 0.0;  ///< wall time of this run for the take (0 when skipped)
 };
 
-/// summary.csv: name,status,frames,solver,marker_rms,heldout_marker_rms,label_flips,poses_per_frame,solve_seconds,
-/// seconds,take,error (numbers from report.json; solve_seconds is its timings.total_ms of the run that made it).
+/// summary.csv: name,status,frames,solver,marker_rms,heldout_marker_rms,label_flips,poses_per_frame,retarget_seconds,
+/// seconds,take,error (numbers from report.json; retarget_seconds is its timings.total_ms: the retarget that made the
+/// outputs, also for a skipped take).
 std::string summaryCsv(std::vector<BatchRow> rows);
 /// summary.md: the counts, then the same columns as a table.
 std::string summaryMarkdown(std::vector<BatchRow> rows);

@@ -76,10 +76,11 @@ core::RetargetJob jobOf(const std::vector<std::string>& words) {
   return job;
 }
 
-void hashFile(core::ContentHash& h, const std::string& path) {
+void hashFile(core::ContentHash& h, const std::string& path, const char* what) {
   h.addField(path.empty() ? "none" : "file");
   if (path.empty()) return;
   std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw core::Error(path + ": " + what + " not found (or not a file)");
   h.addField(std::to_string(fs::file_size(path, ec)));
   h.addFile(path);
 }
@@ -88,13 +89,13 @@ void hashFile(core::ContentHash& h, const std::string& path) {
 std::string inputHash(const BatchTake& t, const std::string& rigKey) {
   core::ContentHash h;
   h.addField("blendmap batch input 1; blendmap 0.1.0");
-  hashFile(h, t.takePath);
-  hashFile(h, t.mapPath);
-  hashFile(h, t.truthPath);
+  hashFile(h, t.takePath, "take");
+  hashFile(h, t.mapPath, "marker map");
+  hashFile(h, t.truthPath, "truth PC2");
   h.addField(rigKey);
   for (const OptionWords& o : t.options) {
     for (const std::string& w : o) h.addField(w);
-    if (o.front() == "--preset" && o.size() > 1) hashFile(h, o[1]);
+    if (o.front() == "--preset" && o.size() > 1) hashFile(h, o[1], "preset");
   }
   return h.hex();
 }

@@ -189,10 +189,44 @@ TEST(BatchCli, GlobShardsPartitionTheTakesAndMergeIsTheSingleRunsSummary) {
   ASSERT_EQ(single.size(), merged.size());
   for (size_t i = 0; i < single.size(); ++i)
     for (const auto& [column, value] : single[i])
-      if (column != "seconds" && column != "solve_seconds") {
+      if (column != "seconds" && column != "retarget_seconds") {
         EXPECT_EQ(merged[i].at(column), value) << column;
       }
   for (const char* take : {"a", "b", "c"}) expectSameOutputs(b.dir.str("single/") + take, sharded + "/" + take);
+}
+
+TEST(BatchCli, RigsPerRowLoadOnceEachAndAMissingRigOrMapFailsOnlyItsTakes) {
+  TinyBatch b;
+  const std::string other = b.dir.str("other_rig");
+  fs::copy(b.rig, other);
+  b.dir.write("rigs.csv",
+              "take,name,rig,map\n"
+              "takes/a.csv,a1,rig,\n"
+              "takes/b.csv,b2,other_rig,\n"
+              "takes/c.csv,c1,rig,\n"
+              "takes/a.csv,lost,no_such_rig,\n"
+              "takes/b.csv,lost2,no_such_rig,\n"
+              "takes/c.csv,nomap,rig,no_such_map.csv\n");
+  const std::string out = b.dir.str("out");
+  auto r = runCli("batch --manifest " + b.dir.str("rigs.csv") + " --rig-cache " + b.cache + " --out " + out);
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("loaded rig " + b.rig + " in"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("loaded rig " + other + " in"), std::string::npos) << r.output;
+  size_t loads = 0;
+  for (size_t p = r.output.find("loaded rig"); p != std::string::npos; p = r.output.find("loaded rig", p + 1)) ++loads;
+  EXPECT_EQ(loads, 2u) << "one load per rig, the takes grouped by rig\n" << r.output;
+  EXPECT_NE(r.output.find("(from the rig cache)"), std::string::npos) << "the copy has the same content\n" << r.output;
+  const auto rows = readSummary(out + "/summary.csv");
+  const auto status = byName(rows, "status"), error = byName(rows, "error");
+  for (const char* ok : {"a1", "b2", "c1"}) EXPECT_EQ(status.at(ok), "done") << ok;
+  for (const char* lost : {"lost", "lost2"}) {
+    EXPECT_EQ(status.at(lost), "failed");
+    EXPECT_NE(error.at(lost).find("no_such_rig: rig not found"), std::string::npos) << error.at(lost);
+  }
+  EXPECT_EQ(status.at("nomap"), "failed");
+  EXPECT_NE(error.at("nomap").find("no_such_map.csv: marker map not found"), std::string::npos) << error.at("nomap");
+  // Takes a and c differ, and so do their outputs: the byte comparisons of the other tests can fail.
+  EXPECT_NE(test::slurp(out + "/a1/mesh.pc2"), test::slurp(out + "/c1/mesh.pc2"));
 }
 
 TEST(BatchCli, BadManifestsAndOptionsFailBeforeAnyWork) {
@@ -255,6 +289,14 @@ TEST(BatchCli, ProgressIsABarOnATerminalPlainLinesElsewhereAndNothingWhenQuiet) 
       << batch.output;
   const std::string exportCmd = "export --from " + b.dir.str("o1") + " --rig " + b.rig + " --rig-cache " + b.cache +
                                 " --format mdd --out " + b.dir.str("r.mdd");
+  b.dir.write("variants.txt",
+              "bp ; bp k=0.1 ; 0.1 ; --solver bp --ks 0.1\nindependent ; independent ; 0 ; --solver independent\n");
+  auto eval = cliStderr("eval --rig " + b.rig + " --rig-cache " + b.cache + " --take " + take + " --variants " +
+                            b.dir.str("variants.txt") + " --no-figures --out " + b.dir.str("eval"),
+                        "BLENDMAP_PROGRESS=plain BLENDMAP_PROGRESS_INTERVAL=0");
+  EXPECT_EQ(eval.exitCode, 0) << eval.output;
+  EXPECT_NE(eval.output.find("eval:  50% take independent, "), std::string::npos) << eval.output;
+  EXPECT_NE(eval.output.find(" runs/"), std::string::npos) << eval.output;
   auto exp = cliStderr(exportCmd, "BLENDMAP_PROGRESS=plain BLENDMAP_PROGRESS_INTERVAL=0");
   EXPECT_EQ(exp.exitCode, 0) << exp.output;
   EXPECT_NE(exp.output.find("export:  60% writing mdd"), std::string::npos) << exp.output;

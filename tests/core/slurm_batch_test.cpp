@@ -226,7 +226,7 @@ TEST(SlurmBatch, JobArrayShardsMergeToTheSingleProcessBatch) {
     for (const std::string& line : core::splitFields(csv, '\n')) {
       std::vector<std::string> f = core::splitFields(line, ',');
       if (f.size() < 12) continue;
-      f[8] = f[9] = "";  // solve_seconds, seconds
+      f[8] = f[9] = "";  // retarget_seconds, seconds
       for (const auto& x : f) out += x + ",";
       out += "\n";
     }
