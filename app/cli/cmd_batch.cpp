@@ -160,7 +160,7 @@ int runBatch(const std::vector<std::string>& args) {
       "--rig-cache). A take that fails is recorded in the summary and the others go on (exit status 1). A take whose\n"
       "outputs exist with the same input hash (its files' contents and options; report.json's batch.input_hash) is\n"
       "skipped unless --force. --shard I/N runs every N-th take (a Slurm array task); --merge DIR writes the summary\n"
-      "of all shards (scripts/slurm/batch.sbatch, README: Batches and Slurm).",
+      "of all shards (scripts/slurm/batch.sbatch; README: Many takes).",
       "blendmap batch");
   setSynopsis(a,
               "blendmap batch --manifest takes.csv --out <dir> [--rig <rig>] [--map <map.csv>] [retarget options]\n"

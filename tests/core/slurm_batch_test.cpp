@@ -203,6 +203,12 @@ TEST(SlurmBatch, JobArrayShardsMergeToTheSingleProcessBatch) {
   ASSERT_EQ(submitted.exitCode, 0) << submitted.output << logs(T / "log");
   const std::string job = submitted.output.substr(0, submitted.output.find_first_of(";\n"));
   ASSERT_FALSE(job.empty()) << submitted.output;
+  // Cancels the array if the test leaves early (an assertion, a timeout), before the guard stops the daemons, so no
+  // job step outlives the cluster.
+  struct Cancel {
+    std::string command;
+    ~Cancel() { test::runCommand(command); }
+  } cancel{env + which("scancel") + " " + job};
   ASSERT_TRUE(waitFor(
       [&] {
         const auto r = test::runCommand(env + squeue + " -h -j " + job);
