@@ -38,7 +38,7 @@ endif()
 
 if(BLENDMAP_FUZZ)
   add_custom_target(blendmap_fuzzers)
-  set(FUZZ_TARGETS obj rig_folder rig_json take_csv take_trc take_maya take_c3d map_csv preset livelink pc2 landmarks
+  set(FUZZ_TARGETS obj rig_folder rig_json rig_cache take_csv take_trc take_maya take_c3d map_csv preset livelink pc2 landmarks
                    landmark_json)
   if(BLENDMAP_BUILD_STUDIO)
     list(APPEND FUZZ_TARGETS session)

@@ -20,6 +20,7 @@
 #include "core/formats/marker_map.h"
 #include "core/formats/obj_mesh.h"
 #include "core/formats/pc2.h"
+#include "core/formats/rig_cache.h"
 #include "core/formats/rig_io.h"
 #include "core/formats/take_c3d.h"
 #include "core/formats/take_io.h"
@@ -245,6 +246,49 @@ void checkRigFolder(std::string_view data) {
   solveRig(core::loadRig(dir.string(), options));
 }
 
+}  // namespace
+
+std::string rigCacheFuzzRig() {
+  static const std::string dir = [] {
+    const fs::path d = scratchDir() / "cache_rig";
+    fs::create_directories(d);
+    auto grid = [](double bump) {
+      std::string s;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          s +=
+              "v " + std::to_string(c) + " " + std::to_string(r) + " " + std::to_string(r * c == 1 ? bump : 0.0) + "\n";
+      return s + "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
+    };
+    writeBytes(d / "neutral.obj", grid(0.0));
+    writeBytes(d / "a.obj", grid(0.5));
+    writeBytes(d / "b.obj", grid(-0.5));
+    return d.string();
+  }();
+  return dir;
+}
+
+namespace {
+
+// A cache entry is untrusted input: whatever its bytes, loading through the cache gives the parsed rig.
+void checkRigCache(std::string_view data) {
+  const std::string rig = rigCacheFuzzRig();
+  const fs::path cache = scratchDir() / "rig_cache";
+  clearFolder(cache);
+  writeBytes(cache / ("rig-" + core::rigContentKey(rig) + ".bin"), std::string(data));
+  core::RigLoadOptions options;
+  options.threads = 1;
+  const core::Rig cached = core::loadRigCached(rig, options, core::RigCacheOptions{cache.string(), ""});
+  const core::Rig parsed = core::loadRig(rig, options);
+  bool same = cached.poseNames == parsed.poseNames && cached.neutralName == parsed.neutralName &&
+              cached.neutral.rows() == parsed.neutral.rows() && cached.faceOffsets == parsed.faceOffsets &&
+              cached.faceIndices == parsed.faceIndices && (cached.neutral.array() == parsed.neutral.array()).all();
+  for (size_t p = 0; same && p < parsed.deltas.size(); ++p)
+    same = (cached.deltas[p].array() == parsed.deltas[p].array()).all();
+  if (!same) throw std::logic_error("the rig cache returned a rig that differs from the parsed one");
+  solveRig(cached);
+}
+
 // The OBJs a fuzzed manifest may name: a 3 x 3 grid neutral and two poses (and a mesh of another size).
 const fs::path& manifestFolder() {
   static const fs::path dir = [] {
@@ -425,6 +469,7 @@ const std::vector<FuzzTarget>& fuzzTargets() {
       {"obj", "obj", checkObj},
       {"rig_folder", "txt", checkRigFolder},
       {"rig_json", "json", checkRigJson},
+      {"rig_cache", "bin", checkRigCache},
       {"take_csv", "csv", checkTakeCsv},
       {"take_trc", "trc", checkTakeTrc},
       {"take_maya", "ma", checkTakeMaya},

@@ -43,4 +43,9 @@ struct PackedFile {
 std::vector<PackedFile> unpackRigFolder(std::string_view data);
 std::string packRigFolder(const std::vector<PackedFile>& files);
 
+/// The rig_cache target's rig: a folder of a 3 x 3 grid neutral and two poses (created on first use, the same bytes
+/// in every run, so the cache key in the seeds stays valid). The target writes its input as this rig's cache entry
+/// and loads the rig through the cache: the result must be the rig loadRig parses, whatever the entry holds.
+std::string rigCacheFuzzRig();
+
 }  // namespace blendmap::fuzz

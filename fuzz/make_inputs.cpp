@@ -22,6 +22,7 @@
 
 #include "core/formats/marker_map.h"
 #include "core/formats/pc2.h"
+#include "core/formats/rig_cache.h"
 #include "core/formats/take_c3d.h"
 #include "core/formats/take_io.h"
 #include "core/util/error.h"
@@ -256,6 +257,16 @@ std::string liveLinkSmall(const std::vector<std::string>& timecodes) {
 }
 
 void seeds() {
+  // A rig cache entry as the cache writes it, and the same truncated inside its payload.
+  {
+    const fs::path cache = gWork / "rig_cache";
+    core::RigCacheStatus status;
+    core::loadRigCached(fuzz::rigCacheFuzzRig(), {}, core::RigCacheOptions{cache.string(), ""}, &status);
+    const std::string entry = slurp(status.file);
+    if (entry.empty()) throw core::Error("the rig cache wrote no entry");
+    seed("rig_cache", "entry.bin", entry);
+    seed("rig_cache", "truncated.bin", entry.substr(0, entry.size() - 20));
+  }
   // Rigs.
   seed("obj", "grid_quads.obj", gridObj(4, 0.0));
   seed("obj", "grid_triangles.obj", gridObj(3, 0.0, true));
