@@ -82,7 +82,7 @@ bool ProgressReporter::update(double done, double total, const std::string& stag
     drawn_ = true;
   } else {
     if (since < interval_) return true;  // a run shorter than the interval prints nothing
-    std::cout << std::flush;  // what the command printed so far comes first in a log of both streams
+    std::cout << std::flush;             // what the command printed so far comes first in a log of both streams
     std::cerr << line(done, total, stage, false) << "\n" << std::flush;
     printed_ = true;
   }
