@@ -85,7 +85,8 @@ void hashFile(core::ContentHash& h, const std::string& path, const char* what) {
   h.addFile(path);
 }
 
-/// What decides a take's outputs: its files' contents, the rig's (content key), the options, the tool's version.
+/// What decides a take's outputs: its files' contents, the rig's (content key), the options that change results,
+/// the tool's version.
 std::string inputHash(const BatchTake& t, const std::string& rigKey) {
   core::ContentHash h;
   h.addField("blendmap batch input 1; blendmap 0.1.0");
@@ -94,6 +95,10 @@ std::string inputHash(const BatchTake& t, const std::string& rigKey) {
   hashFile(h, t.truthPath, "truth PC2");
   h.addField(rigKey);
   for (const OptionWords& o : t.options) {
+    // Threads and limits do not change a result (threaded BP and unaries are bitwise the serial ones), so a Slurm
+    // task's --threads does not make a local rerun redo its takes.
+    const std::string name = o.front().substr(0, o.front().find('='));
+    if (name == "--threads" || name == "--max-memory" || name == "--max-frames") continue;
     for (const std::string& w : o) h.addField(w);
     if (o.front() == "--preset" && o.size() > 1) hashFile(h, o[1], "preset");
   }

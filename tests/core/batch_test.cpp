@@ -151,6 +151,9 @@ TEST(BatchCli, SameOutputsAsSeparateRetargetRunsResumableAndABrokenTakeFailsAlon
   EXPECT_EQ(again.at("broken"), "done");
   EXPECT_EQ(again.at("c"), "skipped");
   EXPECT_EQ(byName(readSummary(out + "/summary.csv"), "frames").at("a"), "25");
+  r = runCli(b.batch(out, "--threads 1 --max-memory 4"));  // options that do not change results
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  for (const auto& [name, s] : byName(readSummary(out + "/summary.csv"), "status")) EXPECT_EQ(s, "skipped") << name;
   r = runCli(b.batch(out, "--ks 0.3"));  // every take's options changed
   EXPECT_EQ(r.exitCode, 0) << r.output;
   again = byName(readSummary(out + "/summary.csv"), "status");

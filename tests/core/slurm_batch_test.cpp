@@ -246,6 +246,11 @@ TEST(SlurmBatch, JobArrayShardsMergeToTheSingleProcessBatch) {
     for (const char* f : {"labels.csv", "curves.csv", "mesh.pc2"})
       EXPECT_TRUE(test::slurp(t + "/single/" + take + "/" + f) == test::slurp(t + "/sharded/" + take + "/" + f))
           << take << "/" << f;
+  // The array's takes are up to date for a local rerun too (the task's --threads is not an input).
+  const auto rerun = test::runCli("batch" + args + " --out '" + t + "/sharded'");
+  EXPECT_EQ(rerun.exitCode, 1) << rerun.output;
+  for (const char* take : {"t0", "t1", "t2", "t3"})
+    EXPECT_NE(rerun.output.find(std::string(take) + ": skipped"), std::string::npos) << take << "\n" << rerun.output;
   std::cout << "[ slurm ] cluster up, 3 array tasks, merge: "
             << std::chrono::duration<double>(Clock::now() - tStart).count() << " s\n";
 }
