@@ -20,10 +20,16 @@ TEST(BatchRealData, AnimFaceAndSyntheticIctTakesMatchSeparateRetargetRuns) {
   if (data.empty()) GTEST_SKIP() << "../shared/data is absent (set BLENDMAP_SHARED_DATA): no real-data batch test";
   test::TempDir dir("blendmap-batch-real");
   const std::string rig = data + "/ict-facekit", map = test::sourceDir() + "/assets/maps/animface_ict.csv";
-  for (const auto& [name, flags] : {std::pair<std::string, std::string>{"syn1", "--markers 60 --seed 2"},
-                                    {"syn2", "--markers 40 --seed 3 --head-motion --unit-scale 10"}}) {
-    auto r = test::runCli("synth --rig '" + rig + "' --curves '" + data + "/livelink/take_60fps.csv' --out '" +
-                          dir.str(name) + "' --candidates 0-9408 --noise 0.03 --quiet " + flags);
+  // The first 2 s of the Live Link recording drive the synthetic takes (fewer frames, a faster test).
+  const std::string liveLink = test::slurp(data + "/livelink/take_60fps.csv");
+  size_t cut = 0;
+  for (int line = 0; line < 121 && cut != std::string::npos; ++line) cut = liveLink.find('\n', cut + 1);
+  ASSERT_NE(cut, std::string::npos);
+  const std::string curves = dir.write("livelink_2s.csv", liveLink.substr(0, cut + 1));
+  for (const auto& [name, flags] : {std::pair<std::string, std::string>{"syn1", "--markers 60 --seed 2 --lead-in 10"},
+                                    {"syn2", "--markers 40 --seed 3 --head-motion --unit-scale 10 --lead-in 10"}}) {
+    auto r = test::runCli("synth --rig '" + rig + "' --curves '" + curves + "' --out '" + dir.str(name) +
+                          "' --candidates 0-9408 --noise 0.03 --quiet " + flags);
     ASSERT_EQ(r.exitCode, 0) << r.output;
   }
   const std::string jaw = data + "/animface/JawMoCap.ma", brows = data + "/animface/EyebrowsMoCap.ma";
