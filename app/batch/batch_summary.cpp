@@ -88,6 +88,14 @@ void sortRows(std::vector<BatchRow>& rows) {
 
 }  // namespace
 
+core::Json reportSummary(const core::Json& report) {
+  core::Json out = core::Json::object();
+  if (!report.isObject()) return out;
+  for (const char* key : {"frames", "solver", "metrics", "timings", "batch"})
+    if (const core::Json* v = report.find(key)) out.set(key, *v);
+  return out;
+}
+
 std::string summaryCsv(std::vector<BatchRow> rows) {
   sortRows(rows);
   std::string out;

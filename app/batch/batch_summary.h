@@ -15,10 +15,15 @@ struct BatchRow {
   std::string take;    ///< take file
   std::string status;  ///< "done" (solved now), "skipped" (up to date), "failed"
   std::string error;   ///< why it failed (empty otherwise)
-  /// report.json of the take's output (what the metric columns come from); null when it failed.
+  /// What the summary needs of the take's report.json (reportSummary: frames, solver, metrics, timings); null when
+  /// it failed.
   core::Json report;
   double seconds = 0.0;  ///< wall time of this run for the take (0 when skipped)
 };
+
+/// The members of a report.json the summary shows (frames, solver, metrics, timings, batch), without its per-frame
+/// series, so that thousands of rows stay small in memory and in the shards' files.
+core::Json reportSummary(const core::Json& report);
 
 /// summary.csv: name,status,frames,solver,marker_rms,heldout_marker_rms,label_flips,poses_per_frame,retarget_seconds,
 /// seconds,take,error (numbers from report.json; retarget_seconds is its timings.total_ms: the retarget that made the

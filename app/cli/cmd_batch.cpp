@@ -264,7 +264,7 @@ int runBatch(const std::vector<std::string>& args) {
       core::Json done = force ? core::Json() : upToDate(dir, hash);
       if (done.isObject()) {
         row.status = "skipped";
-        row.report = std::move(done);
+        row.report = reportSummary(done);
       } else {
         core::RetargetJob job = jobOf(flatten(t.options));
         if (loadedRigPath != t.rigPath) {
@@ -308,7 +308,7 @@ int runBatch(const std::vector<std::string>& args) {
         job.progress = report;
         core::RetargetResult r = core::runRetargetJob(job);
         row.status = "done";
-        row.report = std::move(r.report);
+        row.report = reportSummary(r.report);
       }
     } catch (const core::Cancelled&) {
       throw;
