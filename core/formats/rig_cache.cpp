@@ -1,12 +1,13 @@
 #include "core/formats/rig_cache.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
-#include "core/formats/gltf_rig.h"
 #include "core/util/atomic_file.h"
 #include "core/util/content_hash.h"
 #include "core/util/error.h"
@@ -233,9 +234,10 @@ Rig loadRigCached(const std::string& path, const RigLoadOptions& options, const 
   const uint64_t key = cache.key.size() == 16 ? std::stoull(cache.key, nullptr, 16) : contentKey(path);
   st.file = (fs::path(cache.dir) / ("rig-" + hashHex(key) + ".bin")).string();
   if (fs::exists(st.file, ec)) {
+    // The entry holds the rig's arrays as they are in memory: its size is the memory the rig takes.
+    checkMemoryLimit(static_cast<double>(fs::file_size(st.file, ec)), options.limits, path, "the cached rig");
     Rig rig;
     if (readEntry(st.file, key, rig, st.reason)) {
-      checkMemoryLimit(static_cast<double>(fs::file_size(st.file, ec)), options.limits, path, "the cached rig");
       rig.source = path;
       st.outcome = RigCacheStatus::Outcome::Hit;
       if (options.progress && !options.progress(1, 1)) throw Cancelled();

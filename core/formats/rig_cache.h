@@ -6,7 +6,8 @@
 // of the cache format version and of every file the rig is loaded from (rigSourceFiles: names relative to the rig and
 // contents), so editing, adding or removing a pose gives a new key and the old entry is never used again. A cache
 // file holds a header (magic "BLMRIG\r\n", format version, the key, the payload's size and hash) and the rig's
-// neutral name, pose names, neutral, deltas (doubles, bit for bit), faces, mesh defects and welded vertex count.
+// neutral name, pose names, neutral, deltas (doubles, bit for bit), faces, mesh defects and welded vertex count, in
+// the machine's byte order (an entry from a machine of the other order fails the version check and is rebuilt).
 // Reading it checks all of these and the rig's consistency (Rig::validate); a file that is truncated, has another
 // magic or version, another key or a payload that does not hash to its header is not trusted: the rig is parsed
 // from its files and the entry rewritten (atomically, util/atomic_file.h). A cache that cannot be written (a
