@@ -35,6 +35,11 @@ int runRetarget(const std::vector<std::string>& args) {
       job.mapPath);
   add(a, TextOption{"truth", "PATH", "ground-truth PC2 of the rig mesh (adds dense RMS and jitter ratio)"},
       job.truthPath);
+  add(a,
+      TextOption{"constraints", "PATH",
+                 "artist constraints JSON: force a pose set, forbid poses or restrict them, for markers over frames "
+                 "(core/model/label_constraints.h; bp and independent)"},
+      job.constraintsPath);
   add(a, TextOption{"out", "DIR", "output folder (created; existing files of the same names are replaced)"},
       job.outDir);
   std::string exports;

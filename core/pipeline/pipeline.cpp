@@ -12,6 +12,7 @@
 #include "core/util/error.h"
 #include "core/util/format.h"
 #include "core/util/limits.h"
+#include "core/util/text_file.h"
 
 namespace blendmap::core {
 
@@ -139,13 +140,21 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   for (int m : holdoutMarkers(take->numMarkers(), job.holdout)) setup.excludedMarkers.push_back(m);
   Retargeter retargeter(rig, take, std::move(vertices), setup);
   result.timings.setupMs = msSince(t0);
+  SolveParams params = job.params;
+  if (!job.constraintsPath.empty()) {
+    std::vector<std::string> names;
+    for (int m : retargeter.featureMarkers()) names.push_back(take->markerNames[m]);
+    params.constraints = std::make_shared<const LabelConstraints>(
+        parseLabelConstraints(readTextFile(job.constraintsPath, "constraints"), job.constraintsPath, names,
+                              take->frameNumbers, rig->poseNames));
+  }
 
   ProgressVisitor unaryProgress(job.progress, 0.4, 0.6, "unary costs");
   t0 = Clock::now();
   if (job.params.solver != SolverKind::Global) retargeter.precompute(&unaryProgress);  // global needs no unaries
   result.timings.unaryMs = msSince(t0);
   ProgressVisitor solveProgress(job.progress, 0.6, 0.85, "solving");
-  retargeter.solve(job.params, result.solution, &solveProgress);
+  retargeter.solve(params, result.solution, &solveProgress);
   // Frames the cache could not hold were recomputed inside the solve; count them as unary time.
   result.timings.unaryMs += result.solution.unaryMs;
   result.timings.solveMs = result.solution.solveMs;
@@ -153,6 +162,15 @@ RetargetResult runRetargetJob(const RetargetJob& job) {
   progress(0.85, "writing");
   // The marker map as report.json states it: which file, and for a map by position how far markers snapped.
   Json extra = Json::object();
+  if (params.constraints) {
+    // What the artist pinned, so nobody mistakes a constrained result for the solver's own choice.
+    Json c = Json::object();
+    c.set("source", params.constraints->source);
+    Json items = Json::array();
+    for (const LabelConstraint& k : params.constraints->items) items.push(k.description);
+    c.set("items", items);
+    extra.set("constraints", c);
+  }
   if (job.reportExtra.isObject())
     for (const auto& [key, value] : job.reportExtra.asObject()) extra.set(key, value);
   if (!job.mapPath.empty()) {

@@ -28,8 +28,10 @@ struct RetargetJob {
   std::string takePath;   ///< CSV, TRC or another registered take format
   std::string mapPath;    ///< marker map CSV (empty: markers named v<index>)
   std::string truthPath;  ///< optional truth PC2 (dense RMS, jitter)
-  std::string outDir;     ///< output folder (empty: solve and report only)
-  double fps = 60.0;      ///< frame rate to assume when the take does not say
+  /// Optional artist constraints JSON (model/label_constraints.h), read once the features are known.
+  std::string constraintsPath;
+  std::string outDir;  ///< output folder (empty: solve and report only)
+  double fps = 60.0;   ///< frame rate to assume when the take does not say
   /// Frame span and memory bounds for the take, rig and truth and for the solution and outputs, checked before
   /// each is allocated (util/limits.h; `--max-frames`, `--max-memory`).
   ReadLimits limits;

@@ -209,6 +209,10 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
     throw Error("k_s and k_t must be finite and non-negative (got " + std::to_string(params.ks) + ", " +
                 std::to_string(params.kt) + ")");
   if (previous && !previous->solved()) previous = nullptr;
+  if (params.constraints && !params.constraints->empty() && params.solver != SolverKind::Bp &&
+      params.solver != SolverKind::Independent)
+    throw Error(params.constraints->source + ": constraints apply to the bp and independent solvers, not to " +
+                solverName(params.solver));
   switch (params.solver) {
     case SolverKind::Global:
       if (params.global.regularisation == GlobalRegularisation::Auto) {
@@ -226,16 +230,29 @@ FrameSolution Retargeter::solveFrame(int frame, const FrameSolution* previous, c
   return solvePairFrame(frame, previous, params, bp, visitor);
 }
 
+const float* Retargeter::constrainedUnary(int frame, const FrameCosts& costs, const SolveParams& params,
+                                          std::vector<float>& scratch) const {
+  if (!params.constraints || !params.constraints->touches(frame)) return costs.unary.data();
+  scratch = costs.unary;
+  std::vector<std::string> names;
+  names.reserve(featureMarkers_.size());
+  for (int m : featureMarkers_) names.push_back(take_->markerNames[m]);
+  params.constraints->apply(frame, labels(), names, scratch.data());
+  return scratch.data();
+}
+
 FrameSolution Retargeter::solvePairFrame(int frame, const FrameSolution* previous, const SolveParams& params,
                                          BpSolver* bp, SolveVisitor* visitor) {
   auto costs = frameCosts(frame);
+  std::vector<float> scratch;
+  const float* unary = constrainedUnary(frame, *costs, params, scratch);
   // Any solved kind's pairs: after a change of solver the previous frame may come from another kind.
   static const std::vector<int> none;
   const std::vector<int>& prevLabels = previous ? previous->pairs().labels : none;
   FeatureWeights pairs;
   BpFrameStats stats;
   if (params.solver == SolverKind::Independent) {
-    solveIndependent(costs->unary.data(), numFeatures(), labels().size(), pairs.labels);
+    solveIndependent(unary, numFeatures(), labels().size(), pairs.labels);
   } else {
     std::unique_ptr<BpSolver> local;
     if (!bp) {
@@ -243,7 +260,7 @@ FrameSolution Retargeter::solvePairFrame(int frame, const FrameSolution* previou
       bp = local.get();
     }
     bp->setOptions(params.bp);
-    stats = bp->solveFrame(costs->unary.data(), prevLabels, params.ks, params.kt, pairs.labels, visitor, frame);
+    stats = bp->solveFrame(unary, prevLabels, params.ks, params.kt, pairs.labels, visitor, frame);
   }
   fitPairWeights(*costs, previous, pairs);
   if (params.refit.enabled) {
@@ -258,14 +275,12 @@ FrameSolution Retargeter::solvePairFrame(int frame, const FrameSolution* previou
       pairs.wb[i] = sets.weights[2 * i + 1];
     }
   }
-  const EnergyTerms energy =
-      frameEnergy(labels(), graph_, costs->unary.data(), pairs.labels, prevLabels, params.ks, params.kt);
+  const EnergyTerms energy = frameEnergy(labels(), graph_, unary, pairs.labels, prevLabels, params.ks, params.kt);
   if (params.solver == SolverKind::Independent) return IndependentFrame{std::move(pairs), energy};
   BpFrame out{std::move(pairs), energy, stats};
   if (params.certify) {
     const TreeBound& tb = treeBound_.get([&] { return std::make_unique<TreeBound>(labels(), graph_); });
-    out.lowerBound =
-        tb.bound(costs->unary.data(), prevLabels, params.ks, params.kt, energy.total(), params.bound).bound;
+    out.lowerBound = tb.bound(unary, prevLabels, params.ks, params.kt, energy.total(), params.bound).bound;
   }
   return out;
 }
@@ -325,7 +340,9 @@ void Retargeter::refineTake(const SolveParams& params, TakeSolution& out, SolveV
       auto costs = frameCosts(f);
       const std::vector<int>& before = f > 0 ? out.frames[f - 1].pairs().labels : none;
       const std::vector<int>* after = f + 1 < nf ? &out.frames[f + 1].pairs().labels : nullptr;
-      std::copy(costs->unary.begin(), costs->unary.end(), unary.begin());
+      std::vector<float> scratch;
+      const float* constrained = constrainedUnary(f, *costs, params, scratch);
+      std::copy(constrained, constrained + unary.size(), unary.begin());
       if (after && params.kt != 0.0)
         for (int i = 0; i < F; ++i)
           for (int l = 0; l < L; ++l)
@@ -340,14 +357,15 @@ void Retargeter::refineTake(const SolveParams& params, TakeSolution& out, SolveV
       FeatureWeights pairs;
       pairs.labels = candidate;
       fitPairWeights(*costs, f > 0 ? &out.frames[f - 1] : nullptr, pairs);
-      const EnergyTerms energy =
-          frameEnergy(labels(), graph_, costs->unary.data(), pairs.labels, before, params.ks, params.kt);
+      const EnergyTerms energy = frameEnergy(labels(), graph_, constrained, pairs.labels, before, params.ks, params.kt);
       out.frames[f] = BpFrame{std::move(pairs), energy, stats};
       // The next frame's causal energy terms are against this frame's labels: keep them consistent.
       if (after) {
         auto next = frameCosts(f + 1);
+        std::vector<float> nextScratch;
+        const float* nextUnary = constrainedUnary(f + 1, *next, params, nextScratch);
         BpFrame& n = std::get<BpFrame>(out.frames[f + 1]);
-        n.energy = frameEnergy(labels(), graph_, next->unary.data(), n.pairs.labels, candidate, params.ks, params.kt);
+        n.energy = frameEnergy(labels(), graph_, nextUnary, n.pairs.labels, candidate, params.ks, params.kt);
       }
     }
     if (visitor && !visitor->frame(nf - 1, nf, nf)) throw Cancelled();

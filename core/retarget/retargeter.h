@@ -25,6 +25,7 @@
 #include "core/formats/take.h"
 #include "core/mesh/mesh_topology.h"
 #include "core/model/feature_graph.h"
+#include "core/model/label_constraints.h"
 #include "core/model/patch_costs.h"
 #include "core/retarget/blend_refit.h"
 #include "core/retarget/frame_solution.h"
@@ -84,6 +85,9 @@ struct SolveParams {
   Schedule schedule = Schedule::Causal;
   /// Schedule::Take: passes over the frames (alternately backward and forward) after the causal solve.
   int takePasses = 4;
+  /// Artist constraints (label_constraints.h): labels they rule out cost +infinity. Pair solvers (bp, independent)
+  /// only; null = none.
+  std::shared_ptr<const LabelConstraints> constraints;
 };
 
 struct TakeSolution {
@@ -194,6 +198,10 @@ class Retargeter {
   /// The pose pairs' weights fitted to the frame's costs (held from `previous` where the patch saw nothing).
   void fitPairWeights(const FrameCosts& costs, const FrameSolution* previous, FeatureWeights& pairs) const;
   /// BP or independent labels, their weights and energy.
+  /// The frame's unary costs with the constraints applied: `costs.unary` itself when none touch the frame, else a
+  /// copy in `scratch` with ruled-out labels at +infinity.
+  const float* constrainedUnary(int frame, const FrameCosts& costs, const SolveParams& params,
+                                std::vector<float>& scratch) const;
   /// Schedule::Take's passes over a causal pair solution (see solve()).
   void refineTake(const SolveParams& params, TakeSolution& out, SolveVisitor* visitor);
   FrameSolution solvePairFrame(int frame, const FrameSolution* previous, const SolveParams& params, BpSolver* bp,
