@@ -83,7 +83,9 @@ TEST_F(Constraints, ForcedForbiddenAndRestrictedAreObeyed) {
         } else if (forbidden.count(row.marker)) {
           EXPECT_TRUE(row.a != "smile_L" && row.b != "smile_L") << row.marker << " frame " << row.frame;
         }
-        if (row.marker == "v209") EXPECT_TRUE(only.count(row.a) && only.count(row.b)) << "frame " << row.frame;
+        if (row.marker == "v209") {
+          EXPECT_TRUE(only.count(row.a) && only.count(row.b)) << "frame " << row.frame;
+        }
       }
       EXPECT_EQ(forced, 22);
       const core::Json report = core::Json::parseFile(dir.str(out + "/report.json"));
