@@ -40,6 +40,15 @@ using core::Error;
 
 namespace {
 
+// A 3 x 3 grid OBJ (four quads) whose centre vertex is raised by `bump`: a neutral (0) and poses of a tiny rig.
+std::string gridObj(double bump) {
+  std::string s;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      s += "v " + std::to_string(c) + " " + std::to_string(r) + " " + std::to_string(r * c == 1 ? bump : 0.0) + "\n";
+  return s + "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
+}
+
 // One scratch folder per process (the regression test and several fuzzers may run at once), removed at exit. Under
 // $TMPDIR when set, else /dev/shm (a fuzzer writes every input: memory is faster than a disk), else /tmp.
 class Scratch {
@@ -252,17 +261,9 @@ std::string rigCacheFuzzRig() {
   static const std::string dir = [] {
     const fs::path d = scratchDir() / "cache_rig";
     fs::create_directories(d);
-    auto grid = [](double bump) {
-      std::string s;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          s +=
-              "v " + std::to_string(c) + " " + std::to_string(r) + " " + std::to_string(r * c == 1 ? bump : 0.0) + "\n";
-      return s + "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
-    };
-    writeBytes(d / "neutral.obj", grid(0.0));
-    writeBytes(d / "a.obj", grid(0.5));
-    writeBytes(d / "b.obj", grid(-0.5));
+    writeBytes(d / "neutral.obj", gridObj(0.0));
+    writeBytes(d / "a.obj", gridObj(0.5));
+    writeBytes(d / "b.obj", gridObj(-0.5));
     return d.string();
   }();
   return dir;
@@ -294,18 +295,9 @@ const fs::path& manifestFolder() {
   static const fs::path dir = [] {
     const fs::path d = scratchDir() / "manifest";
     fs::create_directories(d);
-    auto grid = [](double bump) {
-      std::string s;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          s +=
-              "v " + std::to_string(c) + " " + std::to_string(r) + " " + std::to_string(r * c == 1 ? bump : 0.0) + "\n";
-      s += "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
-      return s;
-    };
-    writeBytes(d / "neutral.obj", grid(0.0));
-    writeBytes(d / "a.obj", grid(0.5));
-    writeBytes(d / "b.obj", grid(-0.5));
+    writeBytes(d / "neutral.obj", gridObj(0.0));
+    writeBytes(d / "a.obj", gridObj(0.5));
+    writeBytes(d / "b.obj", gridObj(-0.5));
     writeBytes(d / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     return d;
   }();

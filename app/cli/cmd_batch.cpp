@@ -67,13 +67,7 @@ void splitArgs(const std::vector<std::string>& args, std::vector<std::string>& o
 
 /// The retarget job of `words` (what `blendmap retarget` would make of them); throws UsageError.
 core::RetargetJob jobOf(const std::vector<std::string>& words) {
-  CLI::App a("retarget options", "blendmap batch");
-  SolveOptionValues values;
-  declareSolveOptions(a, values);
-  options::parseCommandLine(a, words);
-  core::RetargetJob job;
-  readSolveOptions(a, values, job);
-  return job;
+  return retargetJobOf(words, "blendmap batch");
 }
 
 void hashFile(core::ContentHash& h, const std::string& path, const char* what) {

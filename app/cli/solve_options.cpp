@@ -230,4 +230,14 @@ void readSolveOptions(CLI::App& app, const SolveOptionValues& v, core::RetargetJ
   job.limits.maxBytes = 1e9 * v.maxMemoryGb;
 }
 
+core::RetargetJob retargetJobOf(const std::vector<std::string>& words, const std::string& context) {
+  CLI::App a("retarget options", context);
+  SolveOptionValues values;
+  declareSolveOptions(a, values);
+  options::parseCommandLine(a, words);
+  core::RetargetJob job;
+  readSolveOptions(a, values, job);
+  return job;
+}
+
 }  // namespace blendmap::app

@@ -4,6 +4,7 @@
 // declared in app/options/solve_options.h; the rest here, once, with the same spec types.
 
 #include <string>
+#include <vector>
 
 #include "app/options/solve_options.h"
 #include "core/pipeline/pipeline.h"
@@ -38,5 +39,9 @@ struct SolveOptionValues {
 void declareSolveOptions(CLI::App& app, SolveOptionValues& values);
 /// Applies --preset (if given) and writes the options into the job's setup, params, holdout and fps.
 void readSolveOptions(CLI::App& app, const SolveOptionValues& values, core::RetargetJob& job);
+/// The retarget job that the solve options `words` (e.g. {"--ks", "0.2", "--solver", "independent"}) make, as
+/// `retarget` would read them; `context` names the caller in errors (a batch manifest, an eval variant). Throws
+/// UsageError for an unknown or malformed option.
+core::RetargetJob retargetJobOf(const std::vector<std::string>& words, const std::string& context);
 
 }  // namespace blendmap::app

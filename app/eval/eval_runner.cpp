@@ -16,13 +16,7 @@ core::RetargetJob parseVariantOptions(const std::string& options) {
   std::istringstream in(options);
   std::vector<std::string> words;
   for (std::string w; in >> w;) words.push_back(w);
-  CLI::App a("variant options", "blendmap retarget");
-  SolveOptionValues values;
-  declareSolveOptions(a, values);
-  options::parseCommandLine(a, words);
-  core::RetargetJob job;
-  readSolveOptions(a, values, job);
-  return job;
+  return retargetJobOf(words, "blendmap retarget");
 }
 
 EvalRun runEvalVariant(const std::shared_ptr<const core::Rig>& rigPtr, const EvalTake& t, const EvalVariant& v,
