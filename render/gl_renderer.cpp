@@ -1,5 +1,7 @@
 #include "render/gl_renderer.h"
 
+#include <type_traits>
+
 #include <epoxy/gl.h>
 
 #include <cmath>
@@ -56,11 +58,11 @@ void setMatrix(GLuint program, const char* name, const Eigen::Matrix4f& m) {
 
 struct GlRenderer::Buffers {
   GLuint vao = 0;
-  GLuint position = 0, normal = 0, color = 0, triangles = 0, edges = 0;
+  GLuint position = 0, normal = 0, color = 0, triangles = 0, edges = 0, outline = 0;
   GLsizei numTriangleIndices = 0, numEdgeIndices = 0, numVertices = 0;
   ~Buffers() {
-    GLuint b[] = {position, normal, color, triangles, edges};
-    glDeleteBuffers(5, b);
+    GLuint b[] = {position, normal, color, triangles, edges, outline};
+    glDeleteBuffers(6, b);
     if (vao) glDeleteVertexArrays(1, &vao);
   }
 };
@@ -142,6 +144,15 @@ void GlRenderer::uploadSimple(Layer& l, Buffers& b) {
   glBindVertexArray(b.vao);
   if (l.dirty & kDirtyPositions) uploadAttribute(b.position, 0, l.positions, stats_);
   if (l.dirty & kDirtyColors) uploadAttribute(b.color, 2, l.colors, stats_);
+  if constexpr (std::is_same_v<Layer, PointLayer>) {
+    if (l.dirty & kDirtyColors) {
+      // The rims belong to the colour field: one upload in the statistics, as NullRenderer counts it.
+      const Points3f dark = l.colors * 0.25f;
+      const Points3f& rims = l.outlines.rows() == l.colors.rows() ? l.outlines : dark;
+      uploadAttribute(b.outline, 3, rims, stats_);
+      --stats_.uploads;
+    }
+  }
   b.numVertices = static_cast<GLsizei>(std::min(l.positions.rows(), l.colors.rows()));
   l.dirty = 0;
 }

@@ -45,10 +45,13 @@ struct MeshData {
   void setColors(const Points3f& c);
 };
 
-/// Round points drawn at a fixed size in pixels (markers).
+/// Round points drawn at a fixed size in pixels (markers): a disc of `colors` inside a rim of `outlines`.
 struct PointLayer {
-  Points3f positions;    ///< #points by 3, rig units; rows with NaN are not drawn
-  Points3f colors;       ///< #points by 3
+  Points3f positions;  ///< #points by 3, rig units; rows with NaN are not drawn
+  Points3f colors;     ///< #points by 3
+  /// #points by 3 rim colours, part of the colour field (kDirtyColors); empty: a dark shade of each point's colour.
+  /// The app picks them against what lies under the point (palette::contrastOutline), so a dot reads on any set.
+  Points3f outlines;
   float size = 8.0f;     ///< diameter in pixels
   bool overlay = false;  ///< drawn over everything, in layer order (no depth test): editing highlights
   uint32_t dirty = kDirtyAll;

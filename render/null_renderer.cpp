@@ -35,7 +35,8 @@ void NullRenderer::drawView(const ViewRect&, const OrbitCamera&, const ViewConte
   for (PointLayer* p : content.points)
     if (p)
       account(*p, stats_,
-              {{kDirtyPositions, long(p->positions.size() * 4)}, {kDirtyColors, long(p->colors.size() * 4)}});
+              {{kDirtyPositions, long(p->positions.size() * 4)},
+               {kDirtyColors, long((p->colors.size() + p->outlines.size()) * 4)}});
   for (LineLayer* l : content.lines)
     if (l)
       account(*l, stats_,

@@ -1,11 +1,13 @@
 #version 330 core
-// A disc with a dark rim, so markers read on any colouring.
+// A disc inside a rim of its own colour (vOutline: chosen against the colour under the point), so markers read on
+// any colouring.
 in vec3 vColor;
+in vec3 vOutline;
 out vec4 fragColor;
 
 void main() {
   vec2 d = gl_PointCoord * 2.0 - 1.0;
   float r = dot(d, d);
   if (r > 1.0) discard;
-  fragColor = vec4(r > 0.55 ? vColor * 0.25 : vColor, 1.0);
+  fragColor = vec4(r > 0.45 ? vOutline : vColor, 1.0);
 }

@@ -1,7 +1,11 @@
-// The "Pose sets" panel on the right: the colour bar of a continuous colouring, then the legend of each solver
-// shown (both in the compare view): the pose sets in view with their colour and share of the visible face.
+// The panel on the right explains the colouring in force: for pose sets the legend of each solver shown (both in the
+// compare view), the sets in view with their colour and share of the visible face; for weights and errors the colour
+// bar; for flips the key of each solver shown with its counts; for the plain colouring a line saying so. A pose-set
+// legend beside an error colouring would name colours that are not on the face.
 
 #include <imgui.h>
+
+#include <string>
 
 #include "ui/panels.h"
 #include "ui/widgets.h"
@@ -52,18 +56,74 @@ void legendTable(const SolverView& sv, float height) {
   }
 }
 
+void colorKeyTable(const SolverView& sv) {
+  const ColorKey& key = sv.key;
+  ImGui::Text("%s: %s", sv.name.c_str(), key.visible ? key.title.c_str() : "nothing solved yet");
+  for (size_t k = 0; k < key.rows.size(); ++k) {
+    const ColorKey::Row& r = key.rows[k];
+    ImGui::PushID(static_cast<int>(k));
+    ImGui::ColorButton("##k", rgbVec(r.color), ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoBorder,
+                       ImVec2(14, 14));
+    ImGui::PopID();
+    ImGui::SameLine();
+    if (r.features >= 0)
+      ImGui::Text("%s: %d feature%s", r.text.c_str(), r.features, r.features == 1 ? "" : "s");
+    else
+      ImGui::TextUnformatted(r.text.c_str());
+  }
+  ImGui::Spacing();
+}
+
 }  // namespace
+
+std::string legendPanelTitle(ColoringKind kind) {
+  switch (kind) {
+    case ColoringKind::PoseSet:
+      return "Pose sets";
+    case ColoringKind::Weight:
+      return "Pose weight";
+    case ColoringKind::Error:
+      return "Error";
+    case ColoringKind::Flips:
+      return "Flips";
+    case ColoringKind::Plain:
+      break;
+  }
+  return "Colouring";
+}
 
 void legendPanel(StudioUi& ui, float width) {
   const StudioModel& m = *ui.model;
-  colorBarWidget(m.colorBar, width - 24);
-  if (m.colorBar.visible) ImGui::Separator();
-  const bool two = ui.view->mode == ViewMode::Compare;
-  const float avail = ImGui::GetContentRegionAvail().y;
-  const float header = 2.0f * ImGui::GetTextLineHeightWithSpacing();
-  const float h = two ? avail * 0.5f - header - 6 : avail - header - 4;
-  if (ui.view->mode != ViewMode::Independent) legendTable(m.bp, h);
-  if (ui.view->mode != ViewMode::Bp) legendTable(m.independent, h);
+  const ColoringKind kind = ui.view->coloring.kind;
+  const bool showBp = ui.view->mode != ViewMode::Independent, showBase = ui.view->mode != ViewMode::Bp;
+  switch (kind) {
+    case ColoringKind::PoseSet: {
+      const bool two = ui.view->mode == ViewMode::Compare;
+      const float avail = ImGui::GetContentRegionAvail().y;
+      const float header = 2.0f * ImGui::GetTextLineHeightWithSpacing();
+      const float h = two ? avail * 0.5f - header - 6 : avail - header - 4;
+      if (showBp) legendTable(m.bp, h);
+      if (showBase) legendTable(m.independent, h);
+      break;
+    }
+    case ColoringKind::Weight:
+    case ColoringKind::Error:
+      colorBarWidget(m.colorBar, width - 24);
+      if (!m.colorBar.visible) ImGui::TextDisabled("nothing solved yet");
+      if (kind == ColoringKind::Error) {
+        ImGui::Spacing();
+        ImGui::TextWrapped(
+            "Errors past the scale (View, \"err. scale\") show in its end colour; grey skin has no error measured.");
+      }
+      break;
+    case ColoringKind::Flips:
+      if (showBp) colorKeyTable(m.bp);
+      if (showBase) colorKeyTable(m.independent);
+      break;
+    case ColoringKind::Plain:
+      ImGui::TextWrapped("Plain colouring: the face in skin grey, nothing to key. P shows the pose sets.");
+      break;
+  }
 }
 
 }  // namespace blendmap::ui

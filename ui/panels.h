@@ -7,7 +7,7 @@
 //   view_panel.cpp         view mode, colouring, layers, camera presets
 //   map_panel.cpp          the Marker map mode's panel, and the marker names over the viewports
 //   inspector_panel.cpp    the hovered feature: its pose set, weights and the cheapest alternatives
-//   legend_panel.cpp       the colour bar and the pose sets in view of each solver shown
+//   legend_panel.cpp       the key of the colouring: pose sets in view per solver, the colour bar, the flips key
 //   timeline_panel.cpp     transport, the solve-state strip, the progress bar, energy / flips / error plots
 //   curves_panel.cpp       weight curves of the selected pose or the clicked feature
 //   viewport_overlays.cpp  metrics over each viewport, the status line, the loading box
@@ -32,6 +32,8 @@ void mapPanel(StudioUi& ui);
 void inspectorPanel(StudioUi& ui);
 /// The legend's window content, `width` pixels wide.
 void legendPanel(StudioUi& ui, float width);
+/// The right panel's title for a colouring ("Pose sets", "Error", ...).
+std::string legendPanelTitle(ColoringKind kind);
 void timelinePanel(StudioUi& ui);
 void curvesPanel(StudioUi& ui);
 void viewportOverlays(StudioUi& ui, const StudioLayout& layout);

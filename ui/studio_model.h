@@ -55,6 +55,18 @@ struct LegendScope {
   int setsOnFace = 0;         ///< distinct pose sets over the whole face, visible or not
 };
 
+/// A categorical colouring's key (the flips colouring): one row per colour with what it means.
+struct ColorKey {
+  struct Row {
+    Rgb color{0.5f, 0.5f, 0.5f};
+    std::string text;
+    int features = -1;  ///< features shown in this colour (-1: not counted)
+  };
+  bool visible = false;
+  std::string title;
+  std::vector<Row> rows;
+};
+
 /// Everything one solver's viewport shows beside the face.
 struct SolverView {
   std::string name;  ///< "BP" or "independent"
@@ -62,6 +74,7 @@ struct SolverView {
   TakeMetricsModel take;
   std::vector<LegendEntry> legend;  ///< the sets in view, sorted by coverage, largest first
   LegendScope legendScope;
+  ColorKey key;  ///< the key of a categorical colouring other than pose sets (flips)
 };
 
 /// A colour bar for continuous colourings.

@@ -37,7 +37,9 @@ std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, 
 
   ImGui::SetNextWindowPos(ImVec2(width - l.right, l.top));
   ImGui::SetNextWindowSize(ImVec2(l.right, l.middleHeight));
-  if (ImGui::Begin("Pose sets", nullptr, panel)) legendPanel(ui, l.right);
+  // The right panel follows the colouring: its title names what it explains ("###" keeps the window's identity).
+  if (ImGui::Begin((legendPanelTitle(ui.view->coloring.kind) + "###colouring").c_str(), nullptr, panel))
+    legendPanel(ui, l.right);
   ImGui::End();
 
   ImGui::SetNextWindowPos(ImVec2(0, l.top + l.middleHeight));

@@ -45,13 +45,13 @@ Image renderPoseSets(const core::Retargeter& r, const core::TakeSolution& sol, i
       mask[i] = sets->sets.mask(i);
     } else {
       const int l = fs.pairs().labels[i];
-      mask[i] = (uint64_t(1) << r.labels().poseA(l)) | (uint64_t(1) << r.labels().poseB(l));
+      mask[i] = palette::poseSetKey(r.labels().poseA(l), r.labels().poseB(l));
     }
   }
   std::vector<Rgb> colors(rig.numVertices(), Rgb{200, 200, 200});
   for (int v = first; v <= last; ++v) {
     const int i = r.blender().dominantFeature(v);
-    if (i >= 0) colors[v] = palette::hashColor(mask[i]);
+    if (i >= 0) colors[v] = palette::toRgb8(palette::poseSetColor(mask[i]));  // the studio's colour of the set
   }
   Eigen::MatrixXd mesh;
   r.blendFrame(fs, mesh);

@@ -19,8 +19,8 @@ struct PoseSetPanel {
 };
 
 /// Renders the face at `frame` coloured by the pose set of each vertex's dominant feature (Blender::dominantFeature;
-/// colour = hash of the set's poses, so equal sets have equal colours across solvers). Global solves colour by each
-/// feature's two most contributing poses. Only vertices first..last are drawn.
+/// colour = palette::poseSetColor of the set, the studio's, so equal sets look equal across solvers). Global solves
+/// colour by each feature's two most contributing poses. Only vertices first..last are drawn.
 Image renderPoseSets(const core::Retargeter& r, const core::TakeSolution& sol, int frame, int firstVertex,
                      int lastVertex, const std::string& caption);
 

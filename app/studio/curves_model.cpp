@@ -42,7 +42,7 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
         s[f] = labels.poseA(l) == p ? fs.pairs().wa[i] : (labels.poseB(l) == p ? fs.pairs().wb[i] : 0.0f);
       }
       c.names.push_back(doc.rig.poseNames[p]);
-      c.colors.push_back(palette::categorical(static_cast<int>(k)));
+      c.colors.push_back(palette::lineColorF(static_cast<int>(k)));
       c.series.push_back(std::move(s));
     }
     return c;
@@ -70,7 +70,7 @@ ui::CurvesModel curvesModel(const Document& doc, const ui::ViewState& view,
       for (int f = 0; f < nf; ++f)
         if (src[f].solution.solved() && src[f].stats.meanWeights.size() == P) s[f] = src[f].stats.meanWeights[p];
       c.names.push_back(doc.rig.poseNames[p] + (poses.size() == 1 ? (which ? " (baseline)" : " (BP)") : ""));
-      c.colors.push_back(palette::categorical(static_cast<int>(k + which)));
+      c.colors.push_back(palette::lineColorF(static_cast<int>(k + which)));
       c.series.push_back(std::move(s));
     }
   }

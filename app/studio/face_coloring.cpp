@@ -22,7 +22,24 @@ ui::ColorBar makeBar(const std::string& title, double lo, double hi, palette::Co
 }
 }  // namespace
 
-ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, palette::PoseSetPalette& palette) {
+uint64_t labelKey(const core::LabelSet& labels, int label) {
+  return palette::poseSetKey(labels.poseA(label), labels.poseB(label));
+}
+
+std::vector<uint64_t> setsOnFace(const Document& doc, const core::FrameSolution& solution) {
+  std::vector<char> owns(doc.numFeatures(), 0);
+  for (int v : doc.faceVertices)
+    if (doc.owner[v] >= 0) owns[doc.owner[v]] = 1;
+  std::vector<uint64_t> keys;
+  for (int i = 0; i < doc.numFeatures(); ++i)
+    if (owns[i]) keys.push_back(labelKey(doc.labels(), solution.pairs().labels[i]));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
+                         const palette::PoseSetColors& palette) {
   const Document& doc = *in.doc;
   const core::FrameSolution& sol = *in.solution;
   const core::LabelSet& labels = doc.labels();
@@ -39,21 +56,33 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
       out.categorical = true;
       for (int v = 0; v < nv; ++v) {
         const int i = doc.owner[v];
-        if (i >= 0 && doc.isFace[v]) setRow(out.colors, v, palette.color(sol.pairs().labels[i]));
+        if (i >= 0 && doc.isFace[v]) setRow(out.colors, v, palette.color(labelKey(labels, sol.pairs().labels[i])));
       }
       break;
     }
     case ui::ColoringKind::Flips: {
       out.categorical = true;
-      const palette::Color same{0.55f, 0.57f, 0.62f}, changed{0.92f, 0.16f, 0.12f}, first{0.45f, 0.55f, 0.75f};
+      const bool first = !in.previous || !in.previous->solved();
+      std::vector<char> changed(doc.numFeatures(), 0);
+      for (int i = 0; i < doc.numFeatures() && !first; ++i)
+        changed[i] = in.previous->pairs().labels[i] != sol.pairs().labels[i];
       for (int v = 0; v < nv; ++v) {
         const int i = doc.owner[v];
         if (i < 0 || !doc.isFace[v]) continue;
-        if (!in.previous || !in.previous->solved())
-          setRow(out.colors, v, first);
-        else
-          setRow(out.colors, v, in.previous->pairs().labels[i] != sol.pairs().labels[i] ? changed : same);
+        setRow(
+            out.colors, v,
+            first ? palette::flipFirstColor() : (changed[i] ? palette::flipChangedColor() : palette::flipSameColor()));
       }
+      const int nChanged = static_cast<int>(std::count(changed.begin(), changed.end(), 1));
+      out.key.visible = true;
+      out.key.title = first ? "flips: the first frame solved" : "flips since the previous frame";
+      if (first) {
+        out.key.rows.push_back({palette::flipFirstColor(), "no previous frame to compare", doc.numFeatures()});
+      } else {
+        out.key.rows.push_back({palette::flipChangedColor(), "pose set changed", nChanged});
+        out.key.rows.push_back({palette::flipSameColor(), "pose set kept", doc.numFeatures() - nChanged});
+      }
+      out.key.rows.push_back({skin, "no feature's patch (skin)", -1});
       break;
     }
     case ui::ColoringKind::Weight: {
@@ -90,7 +119,7 @@ ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring,
 }
 
 std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
-                                           palette::PoseSetPalette& palette, const std::vector<char>* visible,
+                                           const palette::PoseSetColors& palette, const std::vector<char>* visible,
                                            ui::LegendScope* scope) {
   const core::LabelSet& labels = doc.labels();
   const bool haveArea = doc.vertexArea.size() == doc.owner.size();
@@ -124,7 +153,7 @@ std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::Fram
   std::sort(out.begin(), out.end(), [](const ui::LegendEntry& a, const ui::LegendEntry& b) {
     return a.coverage != b.coverage ? a.coverage > b.coverage : a.label < b.label;
   });
-  for (auto& e : out) e.color = palette.color(e.label);
+  for (auto& e : out) e.color = palette.color(labelKey(labels, e.label));
   if (scope) {
     scope->inView = visible != nullptr;
     scope->visibleShare = whole > 0.0 ? shown / whole : 0.0;

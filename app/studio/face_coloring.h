@@ -38,15 +38,24 @@ struct ColoringResult {
   render::Points3f colors;  ///< #V by 3
   bool categorical = false;
   ui::ColorBar bar;
+  ui::ColorKey key;  ///< the flips colouring's key, with the features in each colour
 };
 
-/// Colours the face. Pose-set colours come from (and are added to) `palette`.
-ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, palette::PoseSetPalette& palette);
+/// The palette key of a label (its two poses, palette::poseSetKey).
+uint64_t labelKey(const core::LabelSet& labels, int label);
+
+/// The keys of the pose sets a solution shows on the face (those of the features owning a face vertex), sorted and
+/// unique: what the app resolves colour clashes over (palette::PoseSetColors::resolve).
+std::vector<uint64_t> setsOnFace(const Document& doc, const core::FrameSolution& solution);
+
+/// Colours the face. Pose-set colours come from `colors` (resolved over the sets on screen).
+ColoringResult colorFace(const ColoringInputs& in, const ui::Coloring& coloring, const palette::PoseSetColors& colors);
 
 /// The pose sets over the visible face (`visible`: per vertex, may be null for the whole face) with their coverage,
-/// largest first; colours from `palette`. `scope` (may be null) receives what was counted over.
+/// largest first; colours from `colors`. `scope` (may be null) receives what was counted over.
 std::vector<ui::LegendEntry> poseSetLegend(const Document& doc, const core::FrameSolution& solution,
-                                           palette::PoseSetPalette& palette, const std::vector<char>* visible = nullptr,
+                                           const palette::PoseSetColors& colors,
+                                           const std::vector<char>* visible = nullptr,
                                            ui::LegendScope* scope = nullptr);
 
 }  // namespace blendmap::studio

@@ -331,29 +331,40 @@ void StudioApp::refreshViews() {
     slots_[1].baseline = true;
     slots_[1].builtDoc = nullptr;
   }
+  for (int i = 0; i < numViews(); ++i) updateSlotGeometryAndMetrics(i);
+  resolvePoseSetColors();
   for (int i = 0; i < numViews(); ++i) {
-    updateSlot(i);
+    ViewSlot& slot = slots_[i];
+    if (updateSlotColors(slot, *doc_, view_, clock_.state().frame, palette_)) {
+      if (!slot.hasSolution) solverView(slot).legend.clear();
+      solverView(slot).key = slot.key;
+    }
     const render::ViewRect rect = i < static_cast<int>(rects_.size()) ? rects_[i] : render::ViewRect{0, 0, 800, 600};
-    updateSlotLegend(slots_[i], *doc_, camera_, rect, palette_, solverView(slots_[i]));
-    mapEditor_.updateOverlay(slots_[i], *doc_, view_.mapEdit);
+    updateSlotLegend(slot, *doc_, camera_, rect, palette_, solverView(slot));
+    mapEditor_.updateOverlay(slot, *doc_, view_.mapEdit);
   }
   model_.colorBar = slots_[0].bar;
 }
 
-void StudioApp::updateSlot(int view) {
+void StudioApp::updateSlotGeometryAndMetrics(int view) {
   if (!doc_ || !scheduler_) return;
   ViewSlot& slot = slots_[view];
   ui::SolverView& sv = solverView(slot);
-  const int f = clock_.state().frame;
-  if (updateSlotGeometry(slot, *doc_, *scheduler_, f)) {
+  if (updateSlotGeometry(slot, *doc_, *scheduler_, clock_.state().frame)) {
     sv.name = slot.baseline ? "independent"
                             : (params_.solver == core::SolverKind::Bp ? "BP" : core::solverName(params_.solver));
     sv.frame = slotFrameMetrics(slot);
   }
-  if (updateSlotColors(slot, *doc_, view_, f, palette_)) {
-    if (!slot.hasSolution) sv.legend.clear();
-    model_.colorBar = slot.bar;
-  }
+}
+
+void StudioApp::resolvePoseSetColors() {
+  // Clashes are resolved over every set on screen at once (both panes in the compare view), so a set has one colour
+  // in both panes and legends. Resolving is cheap (tens of keys); the keys are kept per slot with its geometry.
+  std::vector<uint64_t> keys;
+  for (int i = 0; i < numViews(); ++i)
+    if (slots_[i].hasSolution) keys.insert(keys.end(), slots_[i].setKeys.begin(), slots_[i].setKeys.end());
+  if (palette_.resolve(std::move(keys)))
+    for (ViewSlot& s : slots_) s.builtColoring = 0;
 }
 
 void StudioApp::updateModels(double now) {

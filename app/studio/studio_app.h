@@ -143,7 +143,8 @@ class StudioApp : public ui::Actions {
   void pollLoader();
   void applyStartupEdits();
   void applySession(const Session& s);
-  void updateSlot(int view);
+  void updateSlotGeometryAndMetrics(int view);
+  void resolvePoseSetColors();
   void updateModels(double now);
   void updateInspector();
   void updateMapModel();
@@ -166,7 +167,7 @@ class StudioApp : public ui::Actions {
   DocumentLoader loader_;
   std::unique_ptr<Document> doc_;
   std::unique_ptr<SolveScheduler> scheduler_;
-  palette::PoseSetPalette palette_;
+  palette::PoseSetColors palette_;  ///< resolved over the sets all shown viewports have on the face
   ViewSlot slots_[2];
   std::vector<render::ViewRect> rects_;
   MapEditor mapEditor_;

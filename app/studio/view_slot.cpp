@@ -46,11 +46,13 @@ bool updateSlotGeometry(ViewSlot& slot, const Document& doc, const SolveSchedule
   render::Points3f positions;
   if (slot.hasSolution) {
     slot.current = sf;
+    slot.setKeys = setsOnFace(doc, sf.solution);
     positions = toFloat(r.blendFrame(sf.solution));
     SolvedFrame prev;
     slot.previous = (f > 0 && scheduler.frame(slot.baseline, f - 1, prev)) ? prev.solution : core::FrameSolution{};
   } else {
     slot.current = SolvedFrame{};
+    slot.setKeys.clear();
     slot.previous = core::FrameSolution{};
     positions = toFloat(doc.rig.neutral);
   }
@@ -62,6 +64,7 @@ bool updateSlotGeometry(ViewSlot& slot, const Document& doc, const SolveSchedule
   for (int m = 0; m < nm; ++m)
     if (std::isfinite(targets(m, 0))) present.push_back(m);
   const int np = static_cast<int>(present.size());
+  slot.targetMarkers = present;
   slot.targets.positions.resize(np, 3);
   slot.targets.colors = render::Points3f::Constant(np, 3, 0.97f);
   slot.targets.size = 9.0f;
@@ -103,8 +106,25 @@ ui::FrameMetrics slotFrameMetrics(const ViewSlot& slot) {
   return m;
 }
 
+void setMarkerOutlines(ViewSlot& slot, const Document& doc) {
+  const std::vector<int>& mv = doc.retargeter->markerVertices();
+  const render::Points3f& face = slot.mesh.colors;
+  auto under = [&](int m) {
+    const int v = mv[m];
+    return v >= 0 && v < face.rows() ? palette::Color{face(v, 0), face(v, 1), face(v, 2)} : palette::skinColor();
+  };
+  auto fill = [&](render::PointLayer& layer, auto markerOfRow) {
+    layer.outlines.resize(layer.positions.rows(), 3);
+    for (int k = 0; k < layer.positions.rows(); ++k)
+      layer.outlines.row(k) = colorRow(palette::contrastOutline(under(markerOfRow(k))));
+    layer.dirty |= render::kDirtyColors;
+  };
+  fill(slot.targets, [&](int k) { return slot.targetMarkers[k]; });
+  fill(slot.reconstructed, [](int k) { return k; });
+}
+
 bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& view, int frame,
-                      palette::PoseSetPalette& palette) {
+                      const palette::PoseSetColors& palette) {
   const uint64_t ck = coloringKey(view);
   if (slot.builtColoring == ck) return false;
   if (slot.hasSolution) {
@@ -119,10 +139,12 @@ bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& 
     ColoringResult c = colorFace(in, view.coloring, palette);
     slot.mesh.setColors(c.colors);
     slot.bar = c.bar;
+    slot.key = c.key;
     slot.categorical = c.categorical;
   } else {
     slot.mesh.setColors(render::Points3f::Constant(doc.rig.numVertices(), 3, 0.7f));
     slot.bar = ui::ColorBar{};
+    slot.key = ui::ColorKey{};
     slot.categorical = false;
   }
   slot.builtLegendKey = 0;
@@ -134,12 +156,13 @@ bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& 
     slot.errors.colors.row(2 * k + 1) = c;
   }
   slot.errors.dirty |= render::kDirtyColors;
+  setMarkerOutlines(slot, doc);
   slot.builtColoring = ck;
   return true;
 }
 
 void updateSlotLegend(ViewSlot& slot, const Document& doc, const render::OrbitCamera& camera,
-                      const render::ViewRect& rect, palette::PoseSetPalette& palette, ui::SolverView& sv) {
+                      const render::ViewRect& rect, const palette::PoseSetColors& palette, ui::SolverView& sv) {
   if (!slot.hasSolution) {
     sv.legend.clear();
     sv.legendScope = ui::LegendScope{};

@@ -25,15 +25,18 @@ struct ViewSlot {
   render::PointLayer targets, reconstructed;
   render::LineLayer errors;
   render::Points3f markerPositions;  ///< target markers (#M by 3, NaN missing), for picking
+  std::vector<int> targetMarkers;    ///< the take marker of each row of `targets` (the present ones)
   bool hasSolution = false;
   // What the geometry and colours were built from.
   const Document* builtDoc = nullptr;
   int builtFrame = -1;
   uint64_t builtRevision = 0;
   uint64_t builtColoring = 0;
-  SolvedFrame current;           ///< the shown frame's solution and statistics
-  core::FrameSolution previous;  ///< frame - 1 (for label changes)
+  SolvedFrame current;            ///< the shown frame's solution and statistics
+  std::vector<uint64_t> setKeys;  ///< the pose sets `current` shows on the face (setsOnFace)
+  core::FrameSolution previous;   ///< frame - 1 (for label changes)
   ui::ColorBar bar;
+  ui::ColorKey key;
   bool categorical = false;
   // Map mode overlay: the selected marker and the last correction (old vertex -> new vertex).
   // The legend counts over the face vertices visible in this viewport (visibility.h).
@@ -62,12 +65,16 @@ ui::FrameMetrics slotFrameMetrics(const ViewSlot& slot);
 /// Recolours the face and the error vectors when the colouring or the geometry changed. Pose-set colours come from
 /// (and are added to) `palette`. True when it recoloured.
 bool updateSlotColors(ViewSlot& slot, const Document& doc, const ui::ViewState& view, int frame,
-                      palette::PoseSetPalette& palette);
+                      const palette::PoseSetColors& palette);
+
+/// Gives the target and reconstructed markers rims that stand out on the face colour at their marker's vertex
+/// (palette::contrastOutline): dark on light sets, light on dark ones.
+void setMarkerOutlines(ViewSlot& slot, const Document& doc);
 
 /// Recounts the legend over the face vertices visible in `rect` through `camera` when the solution, the colours, the
 /// viewport's size or the camera changed.
 void updateSlotLegend(ViewSlot& slot, const Document& doc, const render::OrbitCamera& camera,
-                      const render::ViewRect& rect, palette::PoseSetPalette& palette, ui::SolverView& out);
+                      const render::ViewRect& rect, const palette::PoseSetColors& palette, ui::SolverView& out);
 
 /// What the renderer draws for the slot: the layers `view` has on, and the map overlay in the map mode.
 render::ViewContent slotContent(ViewSlot& slot, const ui::ViewState& view);

@@ -21,7 +21,7 @@ TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
   TempDir tmp;
   studio::StudioApp app(synchronousOptions(tmp.path()));
   ASSERT_NE(app.document(), nullptr);
-  EXPECT_TRUE(app.startupError().empty());
+  EXPECT_TRUE(app.startupError().empty()) << app.startupError();
   app.update(0.0);
   app.setViewRects({{0, 0, 800, 600}});
   EXPECT_TRUE(app.settled());
@@ -42,7 +42,8 @@ TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
   app.viewChanged();
   app.update(0.02);
   r.drawView({0, 0, 800, 600}, app.camera(), app.content(0), app.style(0));
-  EXPECT_EQ(r.uploadStats().uploads, first + 2) << "face colours and error-vector colours";
+  EXPECT_EQ(r.uploadStats().uploads, first + 4)
+      << "face colours, error-vector colours and the two marker layers' colours (their rims follow the face)";
 
   // Layers toggle what a viewport contains.
   app.view().layers.targets = app.view().layers.reconstructed = app.view().layers.errors = false;

@@ -1,12 +1,14 @@
 // The studio's GL-free building blocks: view state, the window layout, camera maths, mesh data, lazy uploads through
-// the renderer interface, picking, embedded shaders, sessions and recent files.
+// the renderer interface, picking, embedded shaders, sessions and recent files, plot axes and the frame ruler.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <set>
+#include <vector>
 
 #include "app/studio/picking.h"
 #include "app/studio/session.h"
@@ -18,6 +20,7 @@
 #include "render/renderer.h"
 #include "render/shader_sources.h"
 #include "studio_test_support.h"
+#include "ui/axis.h"
 #include "ui/layout.h"
 #include "ui/ui_state.h"
 
@@ -274,4 +277,70 @@ TEST(RecentFiles, MostRecentFirstWithoutDuplicatesAndPersisted) {
   }
   studio::RecentFiles again(file, 3);
   EXPECT_EQ(again.list(), (std::vector<std::string>{"/d", "/c", "/a"}));
+}
+
+TEST(Axis, TicksAreNiceStepsInsideTheRangeAndCoverIt) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> mag(-6, 4), off(-1, 1);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double width = std::pow(10.0, mag(rng)), lo = off(rng) * width * 3, hi = lo + width;
+    const std::vector<double> t = ui::niceTicks(lo, hi, 5);
+    const double step = ui::niceStep(lo, hi, 5);
+    ASSERT_GE(t.size(), 2u) << lo << " " << hi;
+    EXPECT_LE(t.size(), 6u);
+    const double mant = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    EXPECT_TRUE(std::fabs(mant - 1) < 1e-6 || std::fabs(mant - 2) < 1e-6 || std::fabs(mant - 5) < 1e-6) << step;
+    for (size_t k = 0; k < t.size(); ++k) {
+      EXPECT_GE(t[k], lo - 1e-9 * width);
+      EXPECT_LE(t[k], hi + 1e-9 * width);
+      if (k) {
+        EXPECT_NEAR(t[k] - t[k - 1], step, 1e-9 * step);
+      }
+    }
+    EXPECT_LE(t.front() - lo, step * (1 + 1e-9)) << "no gap wider than a step at either end";
+    EXPECT_LE(hi - t.back(), step * (1 + 1e-9));
+  }
+  EXPECT_TRUE(ui::niceTicks(1, 1).empty());
+  EXPECT_TRUE(ui::niceTicks(0, NAN).empty());
+  const std::vector<double> unit = ui::niceTicks(0, 1, 5);
+  ASSERT_EQ(unit.size(), 6u);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(unit[k], 0.2 * k, 1e-12);
+  EXPECT_EQ(ui::tickLabel(0.4, 0.2), "0.4");
+  EXPECT_EQ(ui::tickLabel(0.05, 0.05), "0.05");
+  EXPECT_EQ(ui::tickLabel(120, 20), "120");
+}
+
+TEST(Axis, FittedRangesHoldTheDataAndEndOnTicks) {
+  const std::vector<float> low{0.01f, 0.03f, NAN, 0.12f, 0.07f};
+  ui::AxisRange r = ui::fitRange({&low}, true);
+  EXPECT_EQ(r.lo, 0.0);
+  EXPECT_GE(r.hi, 0.12);
+  EXPECT_LE(r.hi, 0.2) << "weights up to 0.12 are not drawn on 0..1 (the lines would hug the bottom)";
+  const std::vector<float> wide{-3.5f, 17.2f};
+  r = ui::fitRange({&low, &wide});
+  EXPECT_LE(r.lo, -3.5);
+  EXPECT_GE(r.hi, 17.2);
+  const double step = ui::niceStep(r.lo, r.hi);
+  EXPECT_NEAR(std::remainder(r.lo, step), 0.0, 1e-9);
+  EXPECT_NEAR(std::remainder(r.hi, step), 0.0, 1e-9);
+  EXPECT_LT(r.hi - r.lo, 2 * (17.2 + 3.5)) << "not much wider than the data";
+  const std::vector<float> flat{0.5f, 0.5f}, none{NAN};
+  r = ui::fitRange({&flat});
+  EXPECT_LT(r.lo, 0.5);
+  EXPECT_GT(r.hi, 0.5);
+  r = ui::fitRange({&none});
+  EXPECT_EQ(r.lo, 0.0);
+  EXPECT_EQ(r.hi, 1.0);
+}
+
+TEST(Axis, TheFrameRulerMapsFramesToCellCentresAndBack) {
+  const ui::FrameAxis a{100.0f, 700.0f, 350};
+  for (int f = 0; f < 350; ++f) {
+    EXPECT_EQ(a.frameAt(a.x(f)), f);
+    EXPECT_GT(a.x(f), 100.0f);
+    EXPECT_LT(a.x(f), 800.0f);
+  }
+  EXPECT_EQ(a.frameAt(0.0f), 0);
+  EXPECT_EQ(a.frameAt(5000.0f), 349);
+  EXPECT_NEAR(a.x(0) - 100.0f, 800.0f - a.x(349), 1e-3) << "symmetric: the playhead at the cell centre";
 }

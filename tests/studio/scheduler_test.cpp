@@ -164,7 +164,8 @@ TEST_F(DemoDocument, PoseSetColouringAndLegendAgree) {
   s.setParams(core::SolveParams{}, 0);
   studio::SolvedFrame f;
   ASSERT_TRUE(s.frame(false, 300, f));
-  palette::PoseSetPalette palette;
+  palette::PoseSetColors palette;
+  palette.resolve(studio::setsOnFace(*doc_, f.solution));
   studio::ColoringInputs in;
   in.doc = doc_;
   in.solution = &f.solution;
@@ -175,7 +176,8 @@ TEST_F(DemoDocument, PoseSetColouringAndLegendAgree) {
   const auto legend = studio::poseSetLegend(*doc_, f.solution, palette);
   std::set<std::tuple<float, float, float>> colours;
   for (int v : doc_->faceVertices) {
-    const palette::Color want = palette.color(f.solution.pairs().labels[doc_->owner[v]]);
+    const palette::Color want =
+        palette.color(studio::labelKey(doc_->labels(), f.solution.pairs().labels[doc_->owner[v]]));
     ASSERT_EQ(Eigen::RowVector3f(c.colors.row(v)), studio::colorRow(want)) << "vertex " << v;
     colours.insert({want[0], want[1], want[2]});
   }
@@ -205,7 +207,7 @@ TEST_F(DemoDocument, BpUsesFewerPoseSetsOverTheFaceThanTheBaseline) {
   o.background = false;
   studio::SolveScheduler s(*doc_, o);
   s.setParams(core::SolveParams{}, 0);
-  palette::PoseSetPalette palette;
+  palette::PoseSetColors palette;
   int bpTotal = 0, baseTotal = 0;
   for (int frame = 60; frame < doc_->numFrames(); frame += 60) {
     studio::SolvedFrame bp, base;
