@@ -58,7 +58,7 @@ void legendTable(const SolverView& sv, float height) {
 
 void colorKeyTable(const SolverView& sv) {
   const ColorKey& key = sv.key;
-  ImGui::Text("%s: %s", sv.name.c_str(), key.visible ? key.title.c_str() : "nothing solved yet");
+  ImGui::TextWrapped("%s: %s", sv.name.c_str(), key.visible ? key.title.c_str() : "nothing solved yet");
   for (size_t k = 0; k < key.rows.size(); ++k) {
     const ColorKey::Row& r = key.rows[k];
     ImGui::PushID(static_cast<int>(k));
@@ -112,8 +112,7 @@ void legendPanel(StudioUi& ui, float width) {
       if (!m.colorBar.visible) ImGui::TextDisabled("nothing solved yet");
       if (kind == ColoringKind::Error) {
         ImGui::Spacing();
-        ImGui::TextWrapped(
-            "Errors past the scale (View, \"err. scale\") show in its end colour; grey skin has no error measured.");
+        ImGui::TextWrapped("The scale is View's \"err. scale\"; grey skin has no error measured.");
       }
       break;
     case ColoringKind::Flips:

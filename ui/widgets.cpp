@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ui/axis.h"
+
 namespace blendmap::ui {
 
 ImU32 rgbU32(const Rgb& c, float alpha) {
@@ -141,12 +143,21 @@ void colorBarWidget(const ColorBar& bar, float width) {
     dl->AddRectFilledMultiColor(ImVec2(x0, p.y), ImVec2(x1, p.y + h), rgbU32(bar.colors[k]), rgbU32(bar.colors[k + 1]),
                                 rgbU32(bar.colors[k + 1]), rgbU32(bar.colors[k]));
   }
-  ImGui::Dummy(ImVec2(width, h));
-  ImGui::Text("%s", fmt("%.3g", bar.min).c_str());
-  const std::string hi =
-      fmt("%.3g", bar.max) + (bar.max > bar.min && bar.title.find("error") != std::string::npos ? "+" : "");
-  ImGui::SameLine(std::max(0.0f, width - ImGui::CalcTextSize(hi.c_str()).x));
-  ImGui::TextUnformatted(hi.c_str());
+  // A scale under the bar: nice tick values with marks and labels (the last one "+" for errors, which clamp).
+  const float labelY = p.y + h + 5;
+  const std::vector<double> ticks = niceTicks(bar.min, bar.max, std::max(2, static_cast<int>(width / 60)));
+  const double step = niceStep(bar.min, bar.max, std::max(2, static_cast<int>(width / 60)));
+  const bool clamps = bar.max > bar.min && bar.title.find("error") != std::string::npos;
+  const ImU32 ink = ImGui::GetColorU32(ImGuiCol_Text);
+  for (size_t k = 0; k < ticks.size(); ++k) {
+    const float x = p.x + width * static_cast<float>((ticks[k] - bar.min) / (bar.max - bar.min));
+    dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4), ink, 1.0f);
+    const std::string label = tickLabel(ticks[k], step);
+    const float tw = ImGui::CalcTextSize(label.c_str()).x;
+    dl->AddText(ImVec2(std::clamp(x - tw * 0.5f, p.x, p.x + width - tw), labelY), ink, label.c_str());
+  }
+  ImGui::Dummy(ImVec2(width, h + 5 + ImGui::GetTextLineHeight()));
+  if (clamps) ImGui::TextDisabled("%s and more show in the end colour", tickLabel(bar.max, step / 10).c_str());
 }
 
 }  // namespace blendmap::ui

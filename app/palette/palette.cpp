@@ -118,6 +118,7 @@ double distanceLab(const std::array<double, 3>& p, const std::array<double, 3>& 
 /// lower grid index, so the table is the same in every build.
 struct SlotTable {
   std::array<Color, kPoseSetSlots> colors{};
+  std::array<std::array<double, kPoseSetSlots>, kPoseSetSlots> distance{};  ///< perceptualDistance of two slots
   double minDistance = 0.0;
 };
 
@@ -149,8 +150,10 @@ SlotTable buildSlots() {
   }
   t.minDistance = 1e9;
   for (int a = 0; a < kPoseSetSlots; ++a)
-    for (int b = a + 1; b < kPoseSetSlots; ++b)
-      t.minDistance = std::min(t.minDistance, perceptualDistance(t.colors[a], t.colors[b]));
+    for (int b = 0; b < kPoseSetSlots; ++b) {
+      t.distance[a][b] = perceptualDistance(t.colors[a], t.colors[b]);
+      if (a != b) t.minDistance = std::min(t.minDistance, t.distance[a][b]);
+    }
   return t;
 }
 
@@ -224,11 +227,14 @@ Color poseSetColor(uint64_t key) {
 bool PoseSetColors::resolve(std::vector<uint64_t> keys) {
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys == resolvedKeys_ && !slots_.empty()) return false;  // the app asks every UI frame
+  resolvedKeys_ = keys;
   // Priority: the keys' hashes (then the keys), a fixed order unrelated to when or where a set was seen.
   std::sort(keys.begin(), keys.end(), [](uint64_t a, uint64_t b) {
     const uint64_t ha = splitmix(a ^ 0x5bd1e995ull), hb = splitmix(b ^ 0x5bd1e995ull);
     return ha != hb ? ha < hb : a < b;
   });
+  const SlotTable& table = slots();
   std::array<int, kPoseSetSlots> users{};
   std::unordered_map<uint64_t, int> out;
   std::vector<uint64_t> displaced;
@@ -237,7 +243,7 @@ bool PoseSetColors::resolve(std::vector<uint64_t> keys) {
   auto clashes = [&](int s) {
     if (users[s]) return true;
     for (int t = 0; t < kPoseSetSlots; ++t)
-      if (users[t] && perceptualDistance(poseSetSlotColor(s), poseSetSlotColor(t)) < kClashDistance) return true;
+      if (users[t] && table.distance[s][t] < kClashDistance) return true;
     return false;
   };
   // Every set in its preferred slot first, so that a displaced set never displaces one sitting in its own colour.

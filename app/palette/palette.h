@@ -93,10 +93,11 @@ class PoseSetColors {
   int slot(uint64_t key) const;
   /// Sets on screen at the last resolve().
   int onScreen() const { return static_cast<int>(slots_.size()); }
-  void clear() { slots_.clear(); }
+  void clear() { slots_.clear(), resolvedKeys_.clear(); }
 
  private:
   std::unordered_map<uint64_t, int> slots_;
+  std::vector<uint64_t> resolvedKeys_;  ///< sorted, unique: what slots_ was resolved for
 };
 
 }  // namespace blendmap::palette

@@ -6,6 +6,7 @@
 
 #include "app/studio/cache_key.h"
 #include "app/studio/curves_model.h"
+#include "app/studio/face_coloring.h"
 #include "app/studio/hover_inspector.h"
 #include "app/studio/timeline_model.h"
 #include "app/studio/view_description.h"
@@ -358,11 +359,28 @@ void StudioApp::updateSlotGeometryAndMetrics(int view) {
 }
 
 void StudioApp::resolvePoseSetColors() {
-  // Clashes are resolved over every set on screen at once (both panes in the compare view), so a set has one colour
-  // in both panes and legends. Resolving is cheap (tens of keys); the keys are kept per slot with its geometry.
+  // Clashes are resolved over the sets both solvers show on the face at this frame, whichever view is open, so a set
+  // has one colour in the BP, baseline and compare views, in both panes and both legends. A solver no viewport shows
+  // is read from the scheduler (cached per frame and revision). Resolving is cheap: tens of keys.
+  const int f = clock_.state().frame;
   std::vector<uint64_t> keys;
-  for (int i = 0; i < numViews(); ++i)
-    if (slots_[i].hasSolution) keys.insert(keys.end(), slots_[i].setKeys.begin(), slots_[i].setKeys.end());
+  for (int b = 0; b < 2; ++b) {
+    const ViewSlot* shown = nullptr;
+    for (int i = 0; i < numViews(); ++i)
+      if (slots_[i].baseline == (b == 1) && slots_[i].builtFrame == f) shown = &slots_[i];
+    if (shown) {
+      if (shown->hasSolution) keys.insert(keys.end(), shown->setKeys.begin(), shown->setKeys.end());
+      continue;
+    }
+    OffscreenSets& c = offscreenSets_[b];
+    const uint64_t rev = scheduler_->frameRevision(b == 1, f);
+    if (c.doc != doc_.get() || c.frame != f || c.revision != rev) {
+      SolvedFrame sf;
+      c.keys = scheduler_->frame(b == 1, f, sf) ? setsOnFace(*doc_, sf.solution) : std::vector<uint64_t>{};
+      c.doc = doc_.get(), c.frame = f, c.revision = rev;
+    }
+    keys.insert(keys.end(), c.keys.begin(), c.keys.end());
+  }
   if (palette_.resolve(std::move(keys)))
     for (ViewSlot& s : slots_) s.builtColoring = 0;
 }

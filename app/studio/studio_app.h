@@ -167,7 +167,14 @@ class StudioApp : public ui::Actions {
   DocumentLoader loader_;
   std::unique_ptr<Document> doc_;
   std::unique_ptr<SolveScheduler> scheduler_;
-  palette::PoseSetColors palette_;  ///< resolved over the sets all shown viewports have on the face
+  palette::PoseSetColors palette_;  ///< resolved over the sets both solvers have on the face at the shown frame
+  struct OffscreenSets {            ///< the sets of a solver no viewport shows (resolvePoseSetColors)
+    const Document* doc = nullptr;
+    int frame = -1;
+    uint64_t revision = 0;
+    std::vector<uint64_t> keys;
+  };
+  OffscreenSets offscreenSets_[2];
   ViewSlot slots_[2];
   std::vector<render::ViewRect> rects_;
   MapEditor mapEditor_;

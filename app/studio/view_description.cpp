@@ -37,6 +37,17 @@ core::Json describeView(const ViewSlot& s, const render::ViewRect& r, const rend
     legend.push(le);
   }
   v.set("legend", legend);
+  core::Json key = core::Json::array();  // the flips colouring's key
+  for (const ui::ColorKey::Row& r : sv.key.rows) {
+    core::Json row = core::Json::object();
+    core::Json c = core::Json::array();
+    for (float x : r.color) c.push(static_cast<int>(std::lround(x * 255.0f)));
+    row.set("color", c);
+    row.set("text", r.text);
+    row.set("features", r.features);
+    key.push(row);
+  }
+  v.set("key", key);
   v.set("pose_sets", static_cast<int>(sv.legend.size()));
   v.set("pose_sets_on_face", sv.legendScope.setsOnFace);
   v.set("visible_face_share", sv.legendScope.visibleShare);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "app/studio/studio_app.h"
@@ -237,4 +238,43 @@ TEST(StudioApp, LegendCountsWhatTheViewportShows) {
   check("zoomed");
   EXPECT_LT(app.model().bp.legendScope.visibleShare, 0.5 * frontShare);
   EXPECT_LT(app.slot(0).visibilityMs, 250.0);
+}
+
+TEST(StudioApp, ASetHasOneColourInEveryViewPaneLegendAndRun) {
+  TempDir tmp;
+  std::map<std::string, ui::Rgb> seen;  // poses -> colour, over everything below
+  int checked = 0, shared = 0;
+  auto record = [&](const ui::SolverView& sv, const std::string& where) {
+    for (const ui::LegendEntry& e : sv.legend) {
+      const std::string key = e.poseA + "+" + e.poseB;
+      auto [it, fresh] = seen.emplace(key, e.color);
+      EXPECT_EQ(it->second, e.color) << key << " in " << where;
+      ++checked;
+      shared += !fresh;
+    }
+  };
+  for (int run = 0; run < 2; ++run) {
+    studio::StudioApp app(synchronousOptions(tmp.path()));
+    app.setFrame(run == 0 ? 300 : 450);
+    app.setFrame(300);
+    app.setViewRects({{0, 0, 800, 600}});
+    app.update(0.0);
+    record(app.model().bp, "the BP view, run " + std::to_string(run));
+    app.view().mode = ui::ViewMode::Compare;
+    app.viewChanged();
+    app.setViewRects({{0, 0, 400, 600}, {400, 0, 400, 600}});
+    app.update(0.1);
+    record(app.model().bp, "the compare view's BP pane, run " + std::to_string(run));
+    record(app.model().independent, "the compare view's baseline pane, run " + std::to_string(run));
+    app.view().mode = ui::ViewMode::Independent;
+    app.viewChanged();
+    app.setViewRects({{0, 0, 800, 600}});
+    app.update(0.2);
+    record(app.model().independent, "the baseline view, run " + std::to_string(run));
+  }
+  EXPECT_GT(shared, checked / 2) << "sets were seen in several places";
+  // Sets on screen at once are apart: the legends of the compare view name distinct colours for distinct sets.
+  std::set<ui::Rgb> colours;
+  for (const auto& [poses, c] : seen) colours.insert(c);
+  EXPECT_EQ(colours.size(), seen.size());
 }

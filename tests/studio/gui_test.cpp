@@ -232,3 +232,53 @@ TEST_F(StudioGui, MissingFilesAndMovedSessionsExitWithAMessage) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("poseset"), std::string::npos) << r.output;
 }
+
+TEST_F(StudioGui, ASetHasTheSameColourInTwoRunsAndBothPanesAndIsOnScreenInIt) {
+  std::map<std::string, std::vector<int>> colourOf;
+  for (const char* name : {"run1.png", "run2.png"}) {
+    const Result r = shoot(name, "--view compare --coloring poseset --unlit --hide markers,metrics --frame 300");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Image img = loadPng(path(name));
+    const auto info = sidecar(path(name));
+    const auto& views = info.find("views")->asArray();
+    ASSERT_EQ(views.size(), 2u);
+    for (const auto& v : views) {
+      const auto& rect = v.find("rect")->asArray();
+      std::set<std::tuple<int, int, int>> onScreen;
+      for (int y = int(rect[1].asNumber()); y < int(rect[1].asNumber() + rect[3].asNumber()); ++y)
+        for (int x = int(rect[0].asNumber()); x < int(rect[0].asNumber() + rect[2].asNumber()); ++x) {
+          const unsigned char* p = img.at(x, y);
+          onScreen.insert({p[0], p[1], p[2]});
+        }
+      for (const auto& e : v.find("legend")->asArray()) {
+        const std::string poses = e.stringOr("poses", "");
+        std::vector<int> c;
+        for (const auto& x : e.find("color")->asArray()) c.push_back(static_cast<int>(x.asNumber()));
+        auto [it, fresh] = colourOf.emplace(poses, c);
+        EXPECT_EQ(it->second, c) << poses << " in " << name << " (" << v.stringOr("solver", "") << ")";
+        if (e.find("coverage")->asNumber() > 0.02) {
+          EXPECT_TRUE(onScreen.count({c[0], c[1], c[2]})) << poses << ": its legend colour is drawn on the face";
+        }
+      }
+    }
+  }
+  // Distinct sets on screen together have distinct colours.
+  std::set<std::vector<int>> colours;
+  for (const auto& [poses, c] : colourOf) colours.insert(c);
+  EXPECT_EQ(colours.size(), colourOf.size());
+}
+
+TEST_F(StudioGui, FlipsColouringHasAKeyThatCountsTheFlips) {
+  const Result r = shoot("flips.png", "--view compare --coloring flips --frame 300");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto info = sidecar(path("flips.png"));
+  const auto& views = info.find("views")->asArray();
+  ASSERT_EQ(views.size(), 2u);
+  for (const auto& v : views) {
+    const auto& key = v.find("key")->asArray();
+    ASSERT_EQ(key.size(), 3u) << "changed, kept, skin";
+    EXPECT_EQ(static_cast<int>(key[0].find("features")->asNumber()),
+              static_cast<int>(v.find("frame_flips")->asNumber()));
+    EXPECT_GT(key[0].find("features")->asNumber() + key[1].find("features")->asNumber(), 0);
+  }
+}
