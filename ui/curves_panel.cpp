@@ -1,5 +1,6 @@
-// The Curves panel: weight curves over the take of the selected pose (BP and baseline), of the clicked feature's
-// poses, or of the six largest poses; the pose chooser; click or drag to scrub.
+// The Curves panel: weight curves over the take of the selected pose (the primary solve and the baseline), of the
+// clicked feature's poses, or of the six largest poses, with the take's truth curves dashed when it has them; the
+// pose chooser and the y range (fitted or 0..1); y ticks and the frame ruler; click or drag to scrub.
 
 #include <imgui.h>
 
@@ -35,16 +36,30 @@ void curvesPanel(StudioUi& ui) {
     ImGui::SameLine();
     if (ImGui::Button("clear feature")) v.selectedFeature = -1, ui.actions->viewChanged();
   }
+  ImGui::SameLine();
+  ImGui::Checkbox("0..1", &v.curvesUnitRange);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("y axis from 0 to 1 (off: fitted to the curves)");
+  if (c.hasTruth) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("dashed: the take's truth");
+  }
+  bool first = true;
   for (size_t k = 0; k < c.names.size(); ++k) {
-    if (k) ImGui::SameLine();
+    if (k < c.truth.size() && c.truth[k]) continue;  // the key names each pose once; its truth is the dashed twin
+    if (!first) ImGui::SameLine();
+    first = false;
     ImGui::TextColored(rgbVec(c.colors[k % c.colors.size()]), "%s", c.names[k].c_str());
   }
   std::vector<const std::vector<float>*> series;
   for (const auto& s : c.series) series.push_back(&s);
   int scrub = ui.playback->frame;
   const float h = std::max(30.0f, ImGui::GetContentRegionAvail().y - 4);
+  PlotStyle style;
+  style.fixedUnit = v.curvesUnitRange;
+  style.ruler = true;
+  style.dashed = c.truth;
   if (!series.empty() &&
-      plotFrames("##curves", series, c.colors, m.timeline.numFrames, ui.playback->frame, h, "weight 0..1", scrub, true))
+      plotFrames("##curves", series, c.colors, m.timeline.numFrames, ui.playback->frame, h, "weight", scrub, style))
     ui.actions->setFrame(scrub);
 }
 

@@ -140,6 +140,7 @@ struct TimelineModel {
   std::vector<int> frameNumbers;
   std::vector<FrameStatus> status;          ///< of the BP solve
   std::vector<float> energy, flips, error;  ///< per frame of the shown solver (NaN where unsolved)
+  std::vector<float> overlayFlips;          ///< the baseline's flips per frame in the compare view (else empty)
   std::vector<int> pops;                    ///< frames where the shown solver's pose sets pop
   bool solving = false;
   double progress = 0.0;     ///< 0..1 of the background pass
@@ -149,10 +150,12 @@ struct TimelineModel {
 
 /// Curves panel: weight curves over time.
 struct CurvesModel {
-  std::string title;
+  std::string title;  ///< names the solver the curves are of
   std::vector<std::string> names;
   std::vector<Rgb> colors;
   std::vector<std::vector<float>> series;  ///< one per name, one value per frame (NaN where unsolved)
+  std::vector<char> truth;                 ///< per series: 1 for the take's truth curve of a pose (drawn dashed)
+  bool hasTruth = false;                   ///< the take has truth curves (truth_curves.csv)
 };
 
 /// What k_s and k_t are relative to (core/model/cost_scale.h): the panel shows the absolute values beside them.

@@ -73,8 +73,9 @@ struct ViewState {
   /// Errors at or above this many rig units show in the hottest colour (error colouring and error vectors);
   /// 0 = automatic (2% of the face's radius, set when a document opens).
   double errorScale = 0.0;
-  int selectedFeature = -1;  ///< feature whose curves the Curves panel shows (-1: none)
-  int selectedPose = -1;     ///< pose whose mean weight curve the Curves panel shows (-1: none)
+  int selectedFeature = -1;      ///< feature whose curves the Curves panel shows (-1: none)
+  int selectedPose = -1;         ///< pose whose mean weight curve the Curves panel shows (-1: none)
+  bool curvesUnitRange = false;  ///< the Curves panel's y axis 0..1 (false: fitted to the curves)
   bool showHelp = false;
   bool showMetrics = true;
   MapEditState mapEdit;  ///< not saved in sessions (the edits themselves are)

@@ -47,26 +47,55 @@ bool logParameter(const char* label, double* v, double typedMin, double typedMax
 }
 
 bool plotFrames(const char* id, const std::vector<const std::vector<float>*>& series, const std::vector<Rgb>& colors,
-                int numFrames, int frame, float height, const std::string& label, int& scrubTo, bool fixedUnit) {
+                int numFrames, int frame, float height, const std::string& label, int& scrubTo,
+                const PlotStyle& style) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float w = std::max(10.0f, ImGui::GetContentRegionAvail().x);
+  const FrameAxis axis{p.x, w, numFrames};
   ImGui::InvisibleButton(id, ImVec2(w, height));
   bool scrub = false;
   if (ImGui::IsItemActive() && numFrames > 0) {
-    scrubTo = std::clamp(static_cast<int>((ImGui::GetIO().MousePos.x - p.x) / w * numFrames), 0, numFrames - 1);
+    scrubTo = axis.frameAt(ImGui::GetIO().MousePos.x);
     scrub = true;
   }
   dl->AddRectFilled(p, ImVec2(p.x + w, p.y + height), IM_COL32(24, 26, 32, 255));
-  float lo = 0.0f, hi = fixedUnit ? 1.0f : 0.0f;
-  if (!fixedUnit)
-    for (const auto* s : series)
-      for (float v : *s)
-        if (std::isfinite(v)) hi = std::max(hi, v), lo = std::min(lo, v);
-  if (hi <= lo) hi = lo + 1.0f;
-  if (numFrames > 1)
+  const float textH = ImGui::GetTextLineHeight();
+  const float rulerH = style.ruler ? textH + 5 : 0.0f;
+  const float top = p.y + textH + 4, bottom = p.y + height - rulerH - 2;  // the title sits above the data
+  const float plotH = std::max(4.0f, bottom - top);
+  const int maxTicks = std::clamp(static_cast<int>(plotH / (textH + 6)), 1, 6);
+  const AxisRange range = style.fixedUnit ? AxisRange{0.0, 1.0} : fitRange(series, style.includeZero, maxTicks);
+  const double span = range.hi - range.lo > 0 ? range.hi - range.lo : 1.0;
+  auto yOf = [&](double v) { return bottom - plotH * static_cast<float>((v - range.lo) / span); };
+  // y ticks: faint grid lines, labels inside the right edge (the title is at the left; every plot keeps the full
+  // width of the frame ruler).
+  const double step = niceStep(range.lo, range.hi, maxTicks);
+  for (double t : niceTicks(range.lo, range.hi, maxTicks)) {
+    const float y = yOf(t);
+    dl->AddLine(ImVec2(p.x, y), ImVec2(p.x + w, y), IM_COL32(255, 255, 255, 28), 1.0f);
+    const std::string tl = tickLabel(t, step);
+    const float tw = ImGui::CalcTextSize(tl.c_str()).x;
+    dl->AddText(ImVec2(p.x + w - tw - 3, std::clamp(y - textH * 0.5f, top - textH * 0.5f, bottom - textH)),
+                IM_COL32(150, 152, 162, 255), tl.c_str());
+  }
+  if (style.ruler && numFrames > 1) {
+    const double fstep = std::max(1.0, niceStep(0, numFrames - 1, std::max(2, static_cast<int>(w / 70))));
+    for (double f : niceTicks(0, numFrames - 1, std::max(2, static_cast<int>(w / 70)))) {
+      if (std::fmod(f, fstep) != 0) continue;
+      const float x = axis.x(f);
+      dl->AddLine(ImVec2(x, bottom + 1), ImVec2(x, bottom + 5), IM_COL32(170, 172, 182, 255), 1.0f);
+      const std::string fl = tickLabel(f, fstep);
+      const float tw = ImGui::CalcTextSize(fl.c_str()).x;
+      dl->AddText(ImVec2(std::clamp(x - tw * 0.5f, p.x, p.x + w - tw), bottom + 4), IM_COL32(150, 152, 162, 255),
+                  fl.c_str());
+    }
+  }
+  dl->PushClipRect(ImVec2(p.x, top - 1), ImVec2(p.x + w, bottom + 1), true);
+  if (numFrames > 0)
     for (size_t k = 0; k < series.size(); ++k) {
       const auto& s = *series[k];
+      const bool dashed = k < style.dashed.size() && style.dashed[k];
       ImVec2 prev;
       bool havePrev = false;
       for (int f = 0; f < numFrames && f < static_cast<int>(s.size()); ++f) {
@@ -74,19 +103,49 @@ bool plotFrames(const char* id, const std::vector<const std::vector<float>*>& se
           havePrev = false;
           continue;
         }
-        const ImVec2 q(p.x + w * f / (numFrames - 1), p.y + height - 2 - (height - 4) * (s[f] - lo) / (hi - lo));
-        if (havePrev) dl->AddLine(prev, q, rgbU32(colors[k % colors.size()]), 1.5f);
+        const ImVec2 q(axis.x(f), yOf(s[f]));
+        const bool gap = dashed && ((static_cast<int>(q.x - p.x) / 5) % 2 == 1);
+        if (havePrev && !gap) dl->AddLine(prev, q, rgbU32(colors[k % colors.size()]), dashed ? 1.2f : 1.5f);
         prev = q;
         havePrev = true;
       }
     }
-  if (numFrames > 1) {
-    const float x = p.x + w * frame / (numFrames - 1);
+  dl->PopClipRect();
+  if (numFrames > 0) {
+    const float x = axis.x(frame);
     dl->AddLine(ImVec2(x, p.y), ImVec2(x, p.y + height), IM_COL32(255, 255, 255, 200), 1.0f);
   }
-  const std::string text = label + (fixedUnit ? "" : "  (max " + fmt("%.3g", hi) + ")");
-  dl->AddText(ImVec2(p.x + 4, p.y + 2), IM_COL32(200, 200, 210, 255), text.c_str());
+  dl->AddText(ImVec2(p.x + 4, p.y + 2), IM_COL32(200, 200, 210, 255), label.c_str());
   return scrub;
+}
+
+bool frameSlider(const char* id, int numFrames, int& frame, float height) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float w = std::max(10.0f, ImGui::GetContentRegionAvail().x);
+  const FrameAxis axis{p.x, w, numFrames};
+  ImGui::InvisibleButton(id, ImVec2(w, height));
+  bool changed = false;
+  if (ImGui::IsItemActive() && numFrames > 0) {
+    const int f = axis.frameAt(ImGui::GetIO().MousePos.x);
+    changed = f != frame;
+    frame = f;
+  }
+  const bool hot = ImGui::IsItemHovered() || ImGui::IsItemActive();
+  dl->AddRectFilled(p, ImVec2(p.x + w, p.y + height),
+                    ImGui::GetColorU32(hot ? ImGuiCol_FrameBgHovered : ImGuiCol_FrameBg),
+                    ImGui::GetStyle().FrameRounding);
+  if (numFrames > 0) {
+    const float x = axis.x(frame), half = std::max(3.0f, 0.5f * w / numFrames);
+    dl->AddRectFilled(ImVec2(x - half, p.y + 1), ImVec2(x + half, p.y + height - 1),
+                      ImGui::GetColorU32(ImGui::IsItemActive() ? ImGuiCol_SliderGrabActive : ImGuiCol_SliderGrab),
+                      2.0f);
+  }
+  const std::string text = "frame " + std::to_string(frame);
+  const ImVec2 ts = ImGui::CalcTextSize(text.c_str());
+  dl->AddText(ImVec2(p.x + 0.5f * (w - ts.x), p.y + 0.5f * (height - ts.y)), ImGui::GetColorU32(ImGuiCol_Text),
+              text.c_str());
+  return changed;
 }
 
 bool timelineStrip(const TimelineModel& tl, int frame, float height, int& scrubTo) {
@@ -96,8 +155,9 @@ bool timelineStrip(const TimelineModel& tl, int frame, float height, int& scrubT
   ImGui::InvisibleButton("##strip", ImVec2(w, height));
   const int n = tl.numFrames;
   bool scrub = false;
+  const FrameAxis axis{p.x, w, n};
   if (ImGui::IsItemActive() && n > 0) {
-    scrubTo = std::clamp(static_cast<int>((ImGui::GetIO().MousePos.x - p.x) / w * n), 0, n - 1);
+    scrubTo = axis.frameAt(ImGui::GetIO().MousePos.x);
     scrub = true;
   }
   dl->AddRectFilled(p, ImVec2(p.x + w, p.y + height), IM_COL32(40, 42, 48, 255));
@@ -121,11 +181,11 @@ bool timelineStrip(const TimelineModel& tl, int frame, float height, int& scrubT
     dl->AddRectFilled(ImVec2(x0, p.y + 6), ImVec2(std::max(x1, x0 + 1), p.y + height), c);
   }
   for (int f : tl.pops) {
-    const float x = p.x + w * (f + 0.5f) / std::max(1, n);
+    const float x = axis.x(f);
     dl->AddLine(ImVec2(x, p.y), ImVec2(x, p.y + 6), IM_COL32(255, 130, 40, 255), 1.0f);
   }
   if (n > 0) {
-    const float x = p.x + w * (frame + 0.5f) / n;
+    const float x = axis.x(frame);
     dl->AddRectFilled(ImVec2(x - 1, p.y), ImVec2(x + 1, p.y + height), IM_COL32(255, 255, 255, 255));
   }
   return scrub;

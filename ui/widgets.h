@@ -25,10 +25,24 @@ std::string duration(double seconds);
 /// (the command line's range, core/retarget/solve_limits.h). True when the value changed.
 bool logParameter(const char* label, double* v, double typedMin, double typedMax, const char* help);
 
-/// Multi-series plot over frames with the current frame marked; click or drag to scrub (the frame under the mouse
-/// goes to `scrubTo`). `fixedUnit`: the y range is 0..1 instead of the series' range. Returns true on scrub.
+/// How plotFrames draws.
+struct PlotStyle {
+  bool fixedUnit = false;    ///< y from 0 to 1 (weights at their full range); else fitted to the data (fitRange)
+  bool includeZero = true;   ///< a fitted range keeps 0 in view
+  bool ruler = false;        ///< a frame ruler (ticks and frame indices) along the bottom
+  std::vector<char> dashed;  ///< per series: drawn dashed (truth, the baseline overlaid)
+};
+
+/// Multi-series plot over frames on the frame ruler (FrameAxis over the full width, as the timeline strip and the
+/// frame slider), with y ticks and grid lines, the current frame marked; click or drag to scrub (the frame under the
+/// mouse goes to `scrubTo`). Returns true on scrub.
 bool plotFrames(const char* id, const std::vector<const std::vector<float>*>& series, const std::vector<Rgb>& colors,
-                int numFrames, int frame, float height, const std::string& label, int& scrubTo, bool fixedUnit = false);
+                int numFrames, int frame, float height, const std::string& label, int& scrubTo,
+                const PlotStyle& style = {});
+
+/// The frame slider: a track as wide as the region with its grab centred on the frame's playhead (FrameAxis, the
+/// same as the strip's and the plots'), "frame N" on it. Click or drag to scrub; true when `frame` changed.
+bool frameSlider(const char* id, int numFrames, int& frame, float height);
 
 /// The solve-state strip: one cell per frame (grey stale, light green preview, amber in progress, green solved),
 /// orange ticks at label pops, a white line at the current frame. Drag to scrub.

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
 
 #include "core/demo/demo_scene.h"
+#include "core/export/retarget_folder.h"
 #include "core/formats/marker_map_edit.h"
 #include "core/formats/pc2.h"
 #include "core/formats/rig_io.h"
@@ -14,6 +18,8 @@
 #include "core/mesh/triangulation.h"
 #include "core/pipeline/evaluation.h"
 #include "core/util/error.h"
+
+namespace fs = std::filesystem;
 
 namespace blendmap::studio {
 
@@ -144,6 +150,8 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
     doc->map = std::move(scene.map);
     doc->fileMarkerVertices = std::move(scene.markerVertices);
     doc->truth = std::move(scene.truth);
+    if (scene.truthCurves.rows() == doc->take.numFrames() && scene.truthCurves.cols() == doc->rig.numPoses())
+      doc->truthCurves = std::move(scene.truthCurves);
   } else {
     checkExists(source.rig, "rig");
     checkExists(source.take, "take");
@@ -168,6 +176,11 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
       doc->truth = core::readPc2(source.truth);
       core::checkTruth(doc->truth, doc->rig.numVertices(), doc->take.numFrames(), source.truth);
     }
+    const fs::path curves = fs::path(source.take).parent_path() / "truth_curves.csv";
+    if (fs::exists(curves)) {
+      report(0.67, "loading truth curves");
+      doc->truthCurves = readTruthCurves(curves.string(), doc->rig, doc->take);
+    }
   }
   doc->source = source;
   prepareDocument(*doc, setup, report);
@@ -175,6 +188,28 @@ std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core:
   doc->loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report(1.0, "ready");
   return doc;
+}
+
+Eigen::MatrixXd readTruthCurves(const std::string& path, const core::Rig& rig, const core::Take& take) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const core::CurveTable t = core::parseCurvesCsv(text.str(), path);
+  // Rows by the take's frame numbers (the file may start later or skip frames); columns by pose name.
+  std::unordered_map<int, int> row;
+  for (size_t r = 0; r < t.frameNumbers.size(); ++r) row.emplace(t.frameNumbers[r], static_cast<int>(r));
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(take.numFrames(), rig.numPoses(), NAN);
+  int matched = 0;
+  for (size_t c = 0; c < t.poseNames.size(); ++c) {
+    const int p = rig.poseIndex(t.poseNames[c]);
+    if (p < 0) continue;
+    for (int f = 0; f < take.numFrames(); ++f) {
+      auto it = row.find(take.frameNumbers[f]);
+      if (it != row.end()) out(f, p) = t.values(it->second, static_cast<Eigen::Index>(c)), ++matched;
+    }
+  }
+  if (matched == 0) return {};  // another rig's or another take's curves: nothing to overlay
+  return out;
 }
 
 std::unique_ptr<Document> rebuildDocument(const Document& base, const DocumentSource& source,
@@ -189,6 +224,7 @@ std::unique_ptr<Document> rebuildDocument(const Document& base, const DocumentSo
   doc->fileMap = base.fileMap;
   doc->map = base.fileMap;
   doc->fileMarkerVertices = base.fileMarkerVertices;
+  doc->truthCurves = base.truthCurves;
   prepareDocument(*doc, setup, [&](double x, const std::string& stage) { report(0.3 + 0.7 * x, stage); });
   doc->faceVertices = base.faceVertices;
   doc->isFace = base.isFace;

@@ -67,6 +67,9 @@ struct Document {
   std::vector<int> fileMarkerVertices;  ///< rig vertex of each take marker as the map file (or names) says
   std::vector<int> markerVertices;      ///< rig vertex of each take marker in force (with source.mapEdits)
   std::vector<Eigen::MatrixXd> truth;   ///< per frame, #V by 3 (empty: no truth)
+  /// The truth's rig curves, frames by rig poses (NaN: a pose the file lacks); empty without them. The embedded
+  /// default's, or truth_curves.csv beside the take (what `blendmap demo` and `blendmap synth` write).
+  Eigen::MatrixXd truthCurves;
   std::unique_ptr<core::Retargeter> retargeter;
   std::vector<int> owner;           ///< per vertex: the feature that owns it (Blender::dominantFeature)
   std::vector<int> faceVertices;    ///< the moving vertices: "the face" for legends and coverage
@@ -91,6 +94,10 @@ using LoadProgress = std::function<bool(double, const std::string&)>;
 /// Loads and sets up a document on the calling thread. Throws core::Error with a message naming the file.
 std::unique_ptr<Document> loadDocument(const DocumentSource& source, const core::RetargetSetup& setup,
                                        const LoadProgress& progress = {});
+
+/// truth_curves.csv at `path` as frames of `take` by poses of `rig` (NaN where the file has no value); empty when no
+/// column names a rig pose or no row a take frame. Throws Error naming the file when it does not parse.
+Eigen::MatrixXd readTruthCurves(const std::string& path, const core::Rig& rig, const core::Take& take);
 
 /// A new document for the same rig and take with another marker map (`source.mapEdits` over `base`'s map file):
 /// shares the rig and take, builds a new Retargeter and the viewport data. The truth cache is not copied (it does

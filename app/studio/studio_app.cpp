@@ -401,10 +401,12 @@ void StudioApp::updateModels(double now) {
   scheduler_->frames(false, primary);
   scheduler_->frames(true, baseline);
   const bool showBaseline = view_.mode == ui::ViewMode::Independent;
-  pops_ = fillTimelineFrames(*doc_, primary, showBaseline ? baseline : primary, model_.timeline);
+  pops_ = fillTimelineFrames(*doc_, primary, showBaseline ? baseline : primary, model_.timeline,
+                             view_.mode == ui::ViewMode::Compare ? &baseline : nullptr);
   model_.bp.take = takeMetrics(*doc_, primary, false);
   model_.independent.take = takeMetrics(*doc_, baseline, true);
-  model_.curves = curvesModel(*doc_, view_, model_.featureNames, primary, baseline);
+  model_.curves = curvesModel(*doc_, view_, model_.featureNames, primary, baseline,
+                              params_.solver == core::SolverKind::Bp ? "BP" : core::solverName(params_.solver));
 }
 
 void StudioApp::updateInspector() {

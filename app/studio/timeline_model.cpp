@@ -19,7 +19,8 @@ void fillTimelineProgress(const SchedulerProgress& p, ui::TimelineModel& tl) {
 }
 
 std::vector<int> fillTimelineFrames(const Document& doc, const std::vector<SolvedFrame>& primary,
-                                    const std::vector<SolvedFrame>& shown, ui::TimelineModel& tl) {
+                                    const std::vector<SolvedFrame>& shown, ui::TimelineModel& tl,
+                                    const std::vector<SolvedFrame>* overlay) {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   const int nf = doc.numFrames();
   tl.numFrames = nf;
@@ -42,6 +43,12 @@ std::vector<int> fillTimelineFrames(const Document& doc, const std::vector<Solve
     if (f > 0 && shown[f].stats.flips >= popThreshold) pops.push_back(f);
   }
   tl.pops = pops;
+  tl.overlayFlips.clear();
+  if (overlay) {
+    tl.overlayFlips.assign(nf, kNaN);
+    for (int f = 0; f < nf && f < static_cast<int>(overlay->size()); ++f)
+      if ((*overlay)[f].solution.solved()) tl.overlayFlips[f] = static_cast<float>((*overlay)[f].stats.flips);
+  }
   return pops;
 }
 

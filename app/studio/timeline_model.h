@@ -15,10 +15,12 @@ namespace blendmap::studio {
 /// The background solve's state: the progress bar, its text and the time left.
 void fillTimelineProgress(const SchedulerProgress& progress, ui::TimelineModel& timeline);
 
-/// Status (of `primary`, the BP solve) and plots (of `shown`, the solver the viewport shows) per frame. Returns the
-/// frames where at least 5% of the features changed pose set since the previous frame (also put in timeline.pops).
+/// Status (of `primary`, the BP solve) and plots (of `shown`, the solver the viewport shows) per frame; with
+/// `overlay` (the baseline, in the compare view) its flips too, for the flips plot to overlay. Returns the frames
+/// where at least 5% of the features changed pose set since the previous frame (also put in timeline.pops).
 std::vector<int> fillTimelineFrames(const Document& doc, const std::vector<SolvedFrame>& primary,
-                                    const std::vector<SolvedFrame>& shown, ui::TimelineModel& timeline);
+                                    const std::vector<SolvedFrame>& shown, ui::TimelineModel& timeline,
+                                    const std::vector<SolvedFrame>* overlay = nullptr);
 
 /// Take metrics over frames 0.. while they are solved: label flips, edge discontinuity and poses per frame (core
 /// metrics), marker RMS and, with a truth cache, dense RMS against doing nothing. `baseline` counts every solved
