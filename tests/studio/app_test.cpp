@@ -278,3 +278,61 @@ TEST(StudioApp, ASetHasOneColourInEveryViewPaneLegendAndRun) {
   for (const auto& [poses, c] : seen) colours.insert(c);
   EXPECT_EQ(colours.size(), seen.size());
 }
+
+TEST(StudioApp, CurvesNameTheShownSolverAndOverlayTheTruthAndTheTimelineTheBaselinesFlips) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path()));
+  app.setViewRects({{0, 0, 800, 600}});
+  app.update(0.0);
+  const studio::Document& d = *app.document();
+  ASSERT_EQ(d.truthCurves.rows(), d.numFrames()) << "the embedded default has its truth curves";
+  auto checkCurves = [&](const std::string& solver) {
+    const ui::CurvesModel& c = app.model().curves;
+    EXPECT_NE(c.title.find("(" + solver + ")"), std::string::npos) << c.title;
+    EXPECT_TRUE(c.hasTruth);
+    ASSERT_EQ(c.truth.size(), c.series.size());
+    int truths = 0;
+    for (size_t k = 0; k < c.series.size(); ++k)
+      if (c.truth[k]) {
+        ++truths;
+        ASSERT_GT(k, 0u);
+        EXPECT_EQ(c.colors[k], c.colors[k - 1]) << "a truth curve has its pose's colour";
+        const std::string pose = c.names[k].substr(0, c.names[k].find(" (truth)"));
+        const int p = d.rig.poseIndex(pose);
+        ASSERT_GE(p, 0) << c.names[k];
+        for (int f = 0; f < d.numFrames(); f += 50) EXPECT_FLOAT_EQ(c.series[k][f], float(d.truthCurves(f, p)));
+      }
+    EXPECT_EQ(2 * truths, static_cast<int>(c.series.size())) << "each pose's curve with its truth";
+  };
+  checkCurves("BP");
+  EXPECT_TRUE(app.model().timeline.overlayFlips.empty()) << "no overlay outside the compare view";
+  app.view().mode = ui::ViewMode::Independent;
+  app.viewChanged();
+  app.update(0.1);
+  checkCurves("independent");
+  EXPECT_EQ(app.model().curves.title.find("BP"), std::string::npos);
+  app.view().mode = ui::ViewMode::Compare;
+  app.viewChanged();
+  app.setViewRects({{0, 0, 400, 600}, {400, 0, 400, 600}});
+  app.update(0.2);
+  const ui::TimelineModel& tl = app.model().timeline;
+  ASSERT_EQ(tl.overlayFlips.size(), tl.flips.size());
+  double bp = 0, base = 0;
+  for (size_t f = 1; f < tl.flips.size(); ++f) bp += tl.flips[f], base += tl.overlayFlips[f];
+  EXPECT_LT(bp, base) << "the overlay is the baseline's flips, which BP's smoothing reduces";
+
+  // truth_curves.csv beside a take: columns by pose name, rows by the take's frame numbers, the rest NaN.
+  const fs::path csv = fs::path(tmp.path()) / "truth_curves.csv";
+  {
+    std::ofstream o(csv);
+    o << "frame," << d.rig.poseNames[2] << ",notAPose," << d.rig.poseNames[0] << "\n";
+    for (int f = 5; f < 10; ++f) o << d.take.frameNumbers[f] << "," << 0.1 * f << ",9," << 0.5 << "\n";
+  }
+  const Eigen::MatrixXd t = studio::readTruthCurves(csv.string(), d.rig, d.take);
+  ASSERT_EQ(t.rows(), d.numFrames());
+  ASSERT_EQ(t.cols(), d.rig.numPoses());
+  EXPECT_DOUBLE_EQ(t(7, 2), 0.7);
+  EXPECT_DOUBLE_EQ(t(9, 0), 0.5);
+  EXPECT_TRUE(std::isnan(t(4, 2)));
+  EXPECT_TRUE(std::isnan(t(7, 1)));
+}

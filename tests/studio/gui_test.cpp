@@ -282,3 +282,40 @@ TEST_F(StudioGui, FlipsColouringHasAKeyThatCountsTheFlips) {
     EXPECT_GT(key[0].find("features")->asNumber() + key[1].find("features")->asNumber(), 0);
   }
 }
+
+TEST_F(StudioGui, TheFrameSlidersGrabIsOverThePlayheadAndTheFinishedBarIsNotAmber) {
+  const Result r = shoot("timeline.png", "--frame 420");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Image img = loadPng(path("timeline.png"));
+  auto is = [&](int x, int y, int R, int G, int B) {
+    const unsigned char* p = img.at(x, y);
+    return std::abs(p[0] - R) <= 2 && std::abs(p[1] - G) <= 2 && std::abs(p[2] - B) <= 2;
+  };
+  // The solve-state strip: rows mostly solved green with a white playhead; the slider's grab (ImGui's dark-style
+  // SliderGrab blue) in the rows above it.
+  int stripY = -1, playheadX = -1;
+  for (int y = img.h - 1; y > img.h / 2 && stripY < 0; --y) {
+    int green = 0, white = -1;
+    for (int x = 0; x < img.w / 2; ++x) {
+      green += is(x, y, 60, 170, 90);
+      if (is(x, y, 255, 255, 255)) white = x;
+    }
+    if (green > img.w / 4 && white >= 0) stripY = y, playheadX = white;
+  }
+  ASSERT_GE(stripY, 0) << "no solve-state strip found";
+  int grabX0 = -1, grabX1 = -1;
+  for (int y = stripY - 8; y > stripY - 60 && grabX0 < 0; --y)
+    for (int x = 0; x < img.w / 2; ++x)
+      if (is(x, y, 61, 133, 224)) {
+        if (grabX0 < 0) grabX0 = x;
+        grabX1 = x;
+      }
+  ASSERT_GE(grabX0, 0) << "no slider grab found above the strip";
+  EXPECT_NEAR(0.5 * (grabX0 + grabX1), playheadX - 0.5, 2.0)
+      << "grab " << grabX0 << ".." << grabX1 << ", playhead " << playheadX;
+  // Everything is solved: no amber ("in progress") anywhere in the timeline.
+  int amber = 0;
+  for (int y = stripY - 60; y < img.h; ++y)
+    for (int x = 0; x < img.w / 2; ++x) amber += is(x, y, 235, 175, 40) || is(x, y, 230, 179, 0);
+  EXPECT_EQ(amber, 0);
+}
