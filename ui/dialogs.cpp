@@ -3,6 +3,7 @@
 // the file browser is for (open, save, export, through Actions).
 
 #include <imgui.h>
+#include <imgui_internal.h>  // BringWindowToDisplayFront
 
 #include "ui/panels.h"
 
@@ -56,9 +57,13 @@ void modals(StudioUi& ui) {
     ImGui::EndPopup();
   }
   if (ui.view->showHelp) {
+    // Opaque and above every other window (the metrics strips, the panels): help that is read through is unread.
     ImGui::SetNextWindowSize(ImVec2(520, 0), ImGuiCond_Appearing);
-    if (ImGui::Begin("Keyboard and mouse", &ui.view->showHelp, ImGuiWindowFlags_AlwaysAutoResize))
+    ImGui::SetNextWindowBgAlpha(1.0f);
+    if (ImGui::Begin("Keyboard and mouse", &ui.view->showHelp, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::BringWindowToDisplayFront(ImGui::GetCurrentWindow());
       ImGui::TextUnformatted(keyboardHelp());
+    }
     ImGui::End();
   }
 }

@@ -127,6 +127,7 @@ bool drawFileBrowser(FileBrowserState& s, const std::vector<std::string>& recent
   ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x * 0.5f, vp->WorkPos.y + vp->WorkSize.y * 0.5f),
                           ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(640, 460), ImGuiCond_Appearing);
+  ImGui::SetNextWindowBgAlpha(1.0f);  // opaque: the face behind it would make the listing hard to read
   bool open = true;
   const std::string title = browserTitle(s.purpose) + "###filebrowser";
   if (ImGui::Begin(title.c_str(), &open, ImGuiWindowFlags_NoCollapse)) {

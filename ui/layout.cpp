@@ -16,12 +16,17 @@ StudioLayout computeLayout(int width, int height, float menuHeight, int numViews
   const int vx = static_cast<int>(l.left), vy = static_cast<int>(l.top);
   const int vw = static_cast<int>(width - l.left - l.right), vh = static_cast<int>(l.middleHeight);
   l.area = {vx, vy, vw, vh};
+  const int strip = std::clamp(static_cast<int>(std::lround(options.metricsStrip)), 0, vh / 3);
+  auto add = [&](int x, int w) {
+    l.strips.push_back({x, vy, w, strip});
+    l.views.push_back({x, vy + strip, w, vh - strip});
+  };
   if (numViews == 2) {
     const int half = vw / 2;
-    l.views.push_back({vx, vy, half - 1, vh});
-    l.views.push_back({vx + half + 1, vy, vw - half - 1, vh});
+    add(vx, half - 1);
+    add(vx + half + 1, vw - half - 1);
   } else {
-    l.views.push_back({vx, vy, vw, vh});
+    add(vx, vw);
   }
   return l;
 }

@@ -32,6 +32,8 @@ void mapPanel(StudioUi& ui);
 void inspectorPanel(StudioUi& ui);
 /// The legend's window content, `width` pixels wide.
 void legendPanel(StudioUi& ui, float width);
+/// Height of the metrics strips above viewports of these widths: the metrics wrapped to fit (0 when hidden).
+float metricsStripHeight(const StudioUi& ui, const std::vector<render::ViewRect>& views);
 /// The right panel's title for a colouring ("Pose sets", "Error", ...).
 std::string legendPanelTitle(ColoringKind kind);
 void timelinePanel(StudioUi& ui);

@@ -26,7 +26,11 @@ void leftColumn(StudioUi& ui) {
 std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, const LayoutOptions& options) {
   const StudioModel& m = *ui.model;
   menuBar(ui);
-  const StudioLayout l = computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, options);
+  // The metrics strips take the height their wrapped text needs at the viewports' widths.
+  LayoutOptions withStrip = options;
+  withStrip.metricsStrip =
+      metricsStripHeight(ui, computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, options).views);
+  const StudioLayout l = computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, withStrip);
   const ImGuiWindowFlags panel = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
 

@@ -53,39 +53,49 @@ TEST(UiState, ColoringNamesRoundTrip) {
 }
 
 TEST(Layout, ViewportsFillTheMiddleBetweenThePanels) {
-  const ui::LayoutOptions o;
-  for (const auto& [w, h] : {std::pair{1600, 900}, std::pair{1920, 1080}, std::pair{640, 400}}) {
-    for (int views : {1, 2}) {
-      const ui::StudioLayout l = ui::computeLayout(w, h, 19.0f, views, o);
-      SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(views) + " views");
-      // Side panels keep their size in a large window and shrink to a share of a small one.
-      EXPECT_FLOAT_EQ(l.left, std::min(o.leftWidth, 0.3f * w));
-      EXPECT_FLOAT_EQ(l.right, std::min(o.rightWidth, 0.25f * w));
-      EXPECT_FLOAT_EQ(l.top + l.middleHeight + l.bottom, static_cast<float>(h));
-      ASSERT_EQ(static_cast<int>(l.views.size()), views);
-      // The viewports lie between the columns, below the menu and above the bottom panels, side by side with a
-      // 2-pixel gap, together spanning the area.
-      const render::ViewRect& a = l.area;
-      EXPECT_EQ(a.x, static_cast<int>(l.left));
-      EXPECT_EQ(a.y, 19);
-      EXPECT_LE(a.x + a.width, static_cast<int>(w - l.right) + 1);
-      EXPECT_LE(a.y + a.height, static_cast<int>(h - l.bottom) + 1);
-      int covered = 0;
-      for (size_t i = 0; i < l.views.size(); ++i) {
-        const render::ViewRect& r = l.views[i];
-        EXPECT_EQ(r.y, a.y);
-        EXPECT_EQ(r.height, a.height);
-        EXPECT_GT(r.width, 0);
-        if (i) {
-          EXPECT_EQ(r.x, l.views[i - 1].x + l.views[i - 1].width + 2);
+  for (const float strip : {0.0f, 58.0f})
+    for (const auto& [w, h] : {std::pair{1600, 900}, std::pair{1920, 1080}, std::pair{640, 400}}) {
+      for (int views : {1, 2}) {
+        ui::LayoutOptions o;
+        o.metricsStrip = strip;
+        const ui::StudioLayout l = ui::computeLayout(w, h, 19.0f, views, o);
+        SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(views) + " views, strip " +
+                     std::to_string(strip));
+        // Side panels keep their size in a large window and shrink to a share of a small one.
+        EXPECT_FLOAT_EQ(l.left, std::min(o.leftWidth, 0.3f * w));
+        EXPECT_FLOAT_EQ(l.right, std::min(o.rightWidth, 0.25f * w));
+        EXPECT_FLOAT_EQ(l.top + l.middleHeight + l.bottom, static_cast<float>(h));
+        ASSERT_EQ(static_cast<int>(l.views.size()), views);
+        // The viewports lie between the columns, below the menu and above the bottom panels, side by side with a
+        // 2-pixel gap, together spanning the area.
+        const render::ViewRect& a = l.area;
+        EXPECT_EQ(a.x, static_cast<int>(l.left));
+        EXPECT_EQ(a.y, 19);
+        EXPECT_LE(a.x + a.width, static_cast<int>(w - l.right) + 1);
+        EXPECT_LE(a.y + a.height, static_cast<int>(h - l.bottom) + 1);
+        int covered = 0;
+        ASSERT_EQ(l.strips.size(), l.views.size());
+        for (size_t i = 0; i < l.views.size(); ++i) {
+          const render::ViewRect& r = l.views[i];
+          // Each viewport sits under its metrics strip, which spans its width: nothing of the metrics over the face.
+          const render::ViewRect& s = l.strips[i];
+          EXPECT_EQ(s.y, a.y);
+          EXPECT_EQ(s.x, r.x);
+          EXPECT_EQ(s.width, r.width);
+          EXPECT_EQ(s.height, static_cast<int>(strip));
+          EXPECT_EQ(r.y, s.y + s.height);
+          EXPECT_EQ(r.height, a.height - s.height);
+          EXPECT_GT(r.width, 0);
+          if (i) {
+            EXPECT_EQ(r.x, l.views[i - 1].x + l.views[i - 1].width + 2);
+          }
+          covered += r.width;
         }
-        covered += r.width;
+        EXPECT_EQ(l.views.front().x, a.x);
+        EXPECT_EQ(l.views.back().x + l.views.back().width, a.x + a.width);
+        EXPECT_EQ(covered, a.width - 2 * (views - 1));
       }
-      EXPECT_EQ(l.views.front().x, a.x);
-      EXPECT_EQ(l.views.back().x + l.views.back().width, a.x + a.width);
-      EXPECT_EQ(covered, a.width - 2 * (views - 1));
     }
-  }
 }
 
 TEST(Camera, ProjectsTargetToCentreAndRaysInvertProjection) {
