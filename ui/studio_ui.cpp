@@ -31,6 +31,7 @@ std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, 
   withStrip.metricsStrip =
       metricsStripHeight(ui, computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, options).views);
   const StudioLayout l = computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, withStrip);
+  ui.metricsRects = withStrip.metricsStrip > 0 ? l.strips : std::vector<render::ViewRect>{};
   const ImGuiWindowFlags panel = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
 

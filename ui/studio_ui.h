@@ -27,7 +27,8 @@ struct StudioUi {
   FileBrowserState* browser = nullptr;
   Actions* actions = nullptr;
   int numViews = 1;
-  bool interactive = true;  ///< false for headless screenshots: no mouse or keyboard handling
+  bool interactive = true;                     ///< false for headless screenshots: no mouse or keyboard handling
+  std::vector<render::ViewRect> metricsRects;  ///< written by drawStudioUi: each viewport's metrics strip (window px)
 };
 
 /// Draws the whole UI for a window of `width` by `height` pixels and handles the keyboard and the viewports' mouse.

@@ -503,6 +503,29 @@ core::Json StudioApp::describeViews() const {
     const ViewSlot& s = slots_[i];
     core::Json v = describeView(s, rects_[i], camera_, s.baseline ? model_.independent : model_.bp,
                                 s.baseline ? "independent" : core::solverName(params_.solver));
+    auto rectJson = [](const render::ViewRect& r) {
+      core::Json a = core::Json::array();
+      a.push(r.x), a.push(r.y), a.push(r.width), a.push(r.height);
+      return a;
+    };
+    if (i < static_cast<int>(metricsRects_.size())) v.set("metrics", rectJson(metricsRects_[i]));
+    // The face's projected bounding box (its moving vertices in front of the camera) in the viewport, window pixels.
+    if (doc_ && s.mesh.positions.rows() == doc_->rig.numVertices()) {
+      float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+      for (int vtx : doc_->faceVertices) {
+        Eigen::Vector3f px;
+        if (!camera_.project(s.mesh.positions.row(vtx).transpose(), rects_[i].width, rects_[i].height, px)) continue;
+        x0 = std::min(x0, px.x()), x1 = std::max(x1, px.x()), y0 = std::min(y0, px.y()), y1 = std::max(y1, px.y());
+      }
+      const render::ViewRect& r = rects_[i];
+      // Clipped to the viewport: what of the face is drawn (a part past the viewport's edge is not drawn at all).
+      x0 = std::max(x0, 0.0f), y0 = std::max(y0, 0.0f);
+      x1 = std::min(x1, static_cast<float>(r.width)), y1 = std::min(y1, static_cast<float>(r.height));
+      if (x0 <= x1 && y0 <= y1) {
+        v.set("face_box", rectJson({r.x + int(std::floor(x0)), r.y + int(std::floor(y0)), int(std::ceil(x1 - x0)),
+                                    int(std::ceil(y1 - y0))}));
+      }
+    }
     // The map overlay: the selected marker's target and the last correction's old and new vertex, on screen.
     if (view_.mapEdit.active && doc_)
       v.set("map", describeMapOverlay(s, rects_[i], camera_, *doc_, view_.mapEdit.marker, mapEditor_.shown()));

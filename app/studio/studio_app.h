@@ -78,6 +78,8 @@ class StudioApp : public ui::Actions {
   render::DrawStyle style(int i) const;
   const ViewSlot& slot(int i) const { return slots_[i]; }
   /// The viewports' rectangles as last laid out (for hover picking and screenshots).
+  /// The metrics strips' rectangles as the UI laid them out (the screenshot sidecar records them).
+  void setOverlayRects(std::vector<render::ViewRect> metrics) { metricsRects_ = std::move(metrics); }
   void setViewRects(const std::vector<render::ViewRect>& rects) { rects_ = rects; }
   const std::vector<render::ViewRect>& viewRects() const { return rects_; }
 
@@ -177,6 +179,7 @@ class StudioApp : public ui::Actions {
   OffscreenSets offscreenSets_[2];
   ViewSlot slots_[2];
   std::vector<render::ViewRect> rects_;
+  std::vector<render::ViewRect> metricsRects_;
   MapEditor mapEditor_;
   ExportJob export_;
   std::optional<std::pair<core::SolverKind, std::string>> exportQueued_;

@@ -163,6 +163,12 @@ int runStudioWindow(StudioOptions options, const WindowOptions& w) {
           r.width = static_cast<int>(r.width * sx), r.height = static_cast<int>(r.height * sy);
         }
         app.setViewRects(rects);
+        std::vector<render::ViewRect> metrics = ui.metricsRects;
+        for (auto& r : metrics) {
+          r.x = static_cast<int>(r.x * sx), r.y = static_cast<int>(r.y * sy);
+          r.width = static_cast<int>(r.width * sx), r.height = static_cast<int>(r.height * sy);
+        }
+        app.setOverlayRects(std::move(metrics));
         app.refreshViews();  // a panel's change this frame is drawn this frame
         ImGui::Render();
         renderer->beginFrame(fbW, fbH, Eigen::Vector3f(0.09f, 0.09f, 0.11f));

@@ -319,3 +319,28 @@ TEST_F(StudioGui, TheFrameSlidersGrabIsOverThePlayheadAndTheFinishedBarIsNotAmbe
     for (int x = 0; x < img.w / 2; ++x) amber += is(x, y, 235, 175, 40) || is(x, y, 230, 179, 0);
   EXPECT_EQ(amber, 0);
 }
+
+TEST_F(StudioGui, MetricsNeverCoverTheFace) {
+  for (const char* size : {"1280x720", "1600x900", "1920x1080"}) {
+    const std::string name = std::string("metrics-") + size + ".png";
+    const Result r = run(std::string(BLENDMAP_XVFB_RUN) + " -a -s '-screen 0 1920x1080x24' " + BLENDMAP_STUDIO +
+                         " --screenshot " + path(name) + " --size " + size + " --timeout 300 --config-dir " +
+                         (dir_ / "cfg").string() + " --view compare --frame 300");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto info = sidecar(path(name));
+    const auto& views = info.find("views")->asArray();
+    ASSERT_EQ(views.size(), 2u) << size;
+    for (const auto& v : views) {
+      ASSERT_TRUE(v.find("metrics") && v.find("face_box")) << size;
+      const auto& m = v.find("metrics")->asArray();
+      const auto& f = v.find("face_box")->asArray();
+      const double mx = m[0].asNumber(), my = m[1].asNumber(), mw = m[2].asNumber(), mh = m[3].asNumber();
+      const double fx = f[0].asNumber(), fy = f[1].asNumber(), fw = f[2].asNumber(), fh = f[3].asNumber();
+      EXPECT_GT(mh, 0) << size;
+      EXPECT_GT(fw * fh, 1000) << size << ": the face is on screen";
+      const bool apart = mx + mw <= fx || fx + fw <= mx || my + mh <= fy || fy + fh <= my;
+      EXPECT_TRUE(apart) << size << " " << v.stringOr("solver", "") << ": metrics [" << mx << "," << my << " " << mw
+                         << "x" << mh << "] over the face [" << fx << "," << fy << " " << fw << "x" << fh << "]";
+    }
+  }
+}
