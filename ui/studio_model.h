@@ -55,6 +55,18 @@ struct LegendScope {
   int setsOnFace = 0;         ///< distinct pose sets over the whole face, visible or not
 };
 
+/// A categorical colouring's key (the flips colouring): one row per colour with what it means.
+struct ColorKey {
+  struct Row {
+    Rgb color{0.5f, 0.5f, 0.5f};
+    std::string text;
+    int features = -1;  ///< features shown in this colour (-1: not counted)
+  };
+  bool visible = false;
+  std::string title;
+  std::vector<Row> rows;
+};
+
 /// Everything one solver's viewport shows beside the face.
 struct SolverView {
   std::string name;  ///< "BP" or "independent"
@@ -62,6 +74,7 @@ struct SolverView {
   TakeMetricsModel take;
   std::vector<LegendEntry> legend;  ///< the sets in view, sorted by coverage, largest first
   LegendScope legendScope;
+  ColorKey key;  ///< the key of a categorical colouring other than pose sets (flips)
 };
 
 /// A colour bar for continuous colourings.
@@ -127,6 +140,7 @@ struct TimelineModel {
   std::vector<int> frameNumbers;
   std::vector<FrameStatus> status;          ///< of the BP solve
   std::vector<float> energy, flips, error;  ///< per frame of the shown solver (NaN where unsolved)
+  std::vector<float> overlayFlips;          ///< the baseline's flips per frame in the compare view (else empty)
   std::vector<int> pops;                    ///< frames where the shown solver's pose sets pop
   bool solving = false;
   double progress = 0.0;     ///< 0..1 of the background pass
@@ -136,10 +150,12 @@ struct TimelineModel {
 
 /// Curves panel: weight curves over time.
 struct CurvesModel {
-  std::string title;
+  std::string title;  ///< names the solver the curves are of
   std::vector<std::string> names;
   std::vector<Rgb> colors;
   std::vector<std::vector<float>> series;  ///< one per name, one value per frame (NaN where unsolved)
+  std::vector<char> truth;                 ///< per series: 1 for the take's truth curve of a pose (drawn dashed)
+  bool hasTruth = false;                   ///< the take has truth curves (truth_curves.csv)
 };
 
 /// What k_s and k_t are relative to (core/model/cost_scale.h): the panel shows the absolute values beside them.

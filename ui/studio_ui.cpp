@@ -26,7 +26,12 @@ void leftColumn(StudioUi& ui) {
 std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, const LayoutOptions& options) {
   const StudioModel& m = *ui.model;
   menuBar(ui);
-  const StudioLayout l = computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, options);
+  // The metrics strips take the height their wrapped text needs at the viewports' widths.
+  LayoutOptions withStrip = options;
+  withStrip.metricsStrip =
+      metricsStripHeight(ui, computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, options).views);
+  const StudioLayout l = computeLayout(width, height, ImGui::GetFrameHeight(), ui.numViews, withStrip);
+  ui.metricsRects = withStrip.metricsStrip > 0 ? l.strips : std::vector<render::ViewRect>{};
   const ImGuiWindowFlags panel = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
 
@@ -37,7 +42,9 @@ std::vector<render::ViewRect> drawStudioUi(StudioUi& ui, int width, int height, 
 
   ImGui::SetNextWindowPos(ImVec2(width - l.right, l.top));
   ImGui::SetNextWindowSize(ImVec2(l.right, l.middleHeight));
-  if (ImGui::Begin("Pose sets", nullptr, panel)) legendPanel(ui, l.right);
+  // The right panel follows the colouring: its title names what it explains ("###" keeps the window's identity).
+  if (ImGui::Begin((legendPanelTitle(ui.view->coloring.kind) + "###colouring").c_str(), nullptr, panel))
+    legendPanel(ui, l.right);
   ImGui::End();
 
   ImGui::SetNextWindowPos(ImVec2(0, l.top + l.middleHeight));

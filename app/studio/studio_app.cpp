@@ -6,6 +6,7 @@
 
 #include "app/studio/cache_key.h"
 #include "app/studio/curves_model.h"
+#include "app/studio/face_coloring.h"
 #include "app/studio/hover_inspector.h"
 #include "app/studio/timeline_model.h"
 #include "app/studio/view_description.h"
@@ -331,29 +332,57 @@ void StudioApp::refreshViews() {
     slots_[1].baseline = true;
     slots_[1].builtDoc = nullptr;
   }
+  for (int i = 0; i < numViews(); ++i) updateSlotGeometryAndMetrics(i);
+  resolvePoseSetColors();
   for (int i = 0; i < numViews(); ++i) {
-    updateSlot(i);
+    ViewSlot& slot = slots_[i];
+    if (updateSlotColors(slot, *doc_, view_, clock_.state().frame, palette_)) {
+      if (!slot.hasSolution) solverView(slot).legend.clear();
+      solverView(slot).key = slot.key;
+    }
     const render::ViewRect rect = i < static_cast<int>(rects_.size()) ? rects_[i] : render::ViewRect{0, 0, 800, 600};
-    updateSlotLegend(slots_[i], *doc_, camera_, rect, palette_, solverView(slots_[i]));
-    mapEditor_.updateOverlay(slots_[i], *doc_, view_.mapEdit);
+    updateSlotLegend(slot, *doc_, camera_, rect, palette_, solverView(slot));
+    mapEditor_.updateOverlay(slot, *doc_, view_.mapEdit);
   }
   model_.colorBar = slots_[0].bar;
 }
 
-void StudioApp::updateSlot(int view) {
+void StudioApp::updateSlotGeometryAndMetrics(int view) {
   if (!doc_ || !scheduler_) return;
   ViewSlot& slot = slots_[view];
   ui::SolverView& sv = solverView(slot);
-  const int f = clock_.state().frame;
-  if (updateSlotGeometry(slot, *doc_, *scheduler_, f)) {
+  if (updateSlotGeometry(slot, *doc_, *scheduler_, clock_.state().frame)) {
     sv.name = slot.baseline ? "independent"
                             : (params_.solver == core::SolverKind::Bp ? "BP" : core::solverName(params_.solver));
     sv.frame = slotFrameMetrics(slot);
   }
-  if (updateSlotColors(slot, *doc_, view_, f, palette_)) {
-    if (!slot.hasSolution) sv.legend.clear();
-    model_.colorBar = slot.bar;
+}
+
+void StudioApp::resolvePoseSetColors() {
+  // Clashes are resolved over the sets both solvers show on the face at this frame, whichever view is open, so a set
+  // has one colour in the BP, baseline and compare views, in both panes and both legends. A solver no viewport shows
+  // is read from the scheduler (cached per frame and revision). Resolving is cheap: tens of keys.
+  const int f = clock_.state().frame;
+  std::vector<uint64_t> keys;
+  for (int b = 0; b < 2; ++b) {
+    const ViewSlot* shown = nullptr;
+    for (int i = 0; i < numViews(); ++i)
+      if (slots_[i].baseline == (b == 1) && slots_[i].builtFrame == f) shown = &slots_[i];
+    if (shown) {
+      if (shown->hasSolution) keys.insert(keys.end(), shown->setKeys.begin(), shown->setKeys.end());
+      continue;
+    }
+    OffscreenSets& c = offscreenSets_[b];
+    const uint64_t rev = scheduler_->frameRevision(b == 1, f);
+    if (c.doc != doc_.get() || c.frame != f || c.revision != rev) {
+      SolvedFrame sf;
+      c.keys = scheduler_->frame(b == 1, f, sf) ? setsOnFace(*doc_, sf.solution) : std::vector<uint64_t>{};
+      c.doc = doc_.get(), c.frame = f, c.revision = rev;
+    }
+    keys.insert(keys.end(), c.keys.begin(), c.keys.end());
   }
+  if (palette_.resolve(std::move(keys)))
+    for (ViewSlot& s : slots_) s.builtColoring = 0;
 }
 
 void StudioApp::updateModels(double now) {
@@ -372,10 +401,12 @@ void StudioApp::updateModels(double now) {
   scheduler_->frames(false, primary);
   scheduler_->frames(true, baseline);
   const bool showBaseline = view_.mode == ui::ViewMode::Independent;
-  pops_ = fillTimelineFrames(*doc_, primary, showBaseline ? baseline : primary, model_.timeline);
+  pops_ = fillTimelineFrames(*doc_, primary, showBaseline ? baseline : primary, model_.timeline,
+                             view_.mode == ui::ViewMode::Compare ? &baseline : nullptr);
   model_.bp.take = takeMetrics(*doc_, primary, false);
   model_.independent.take = takeMetrics(*doc_, baseline, true);
-  model_.curves = curvesModel(*doc_, view_, model_.featureNames, primary, baseline);
+  model_.curves = curvesModel(*doc_, view_, model_.featureNames, primary, baseline,
+                              params_.solver == core::SolverKind::Bp ? "BP" : core::solverName(params_.solver));
 }
 
 void StudioApp::updateInspector() {
@@ -472,6 +503,29 @@ core::Json StudioApp::describeViews() const {
     const ViewSlot& s = slots_[i];
     core::Json v = describeView(s, rects_[i], camera_, s.baseline ? model_.independent : model_.bp,
                                 s.baseline ? "independent" : core::solverName(params_.solver));
+    auto rectJson = [](const render::ViewRect& r) {
+      core::Json a = core::Json::array();
+      a.push(r.x), a.push(r.y), a.push(r.width), a.push(r.height);
+      return a;
+    };
+    if (i < static_cast<int>(metricsRects_.size())) v.set("metrics", rectJson(metricsRects_[i]));
+    // The face's projected bounding box (its moving vertices in front of the camera) in the viewport, window pixels.
+    if (doc_ && s.mesh.positions.rows() == doc_->rig.numVertices()) {
+      float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+      for (int vtx : doc_->faceVertices) {
+        Eigen::Vector3f px;
+        if (!camera_.project(s.mesh.positions.row(vtx).transpose(), rects_[i].width, rects_[i].height, px)) continue;
+        x0 = std::min(x0, px.x()), x1 = std::max(x1, px.x()), y0 = std::min(y0, px.y()), y1 = std::max(y1, px.y());
+      }
+      const render::ViewRect& r = rects_[i];
+      // Clipped to the viewport: what of the face is drawn (a part past the viewport's edge is not drawn at all).
+      x0 = std::max(x0, 0.0f), y0 = std::max(y0, 0.0f);
+      x1 = std::min(x1, static_cast<float>(r.width)), y1 = std::min(y1, static_cast<float>(r.height));
+      if (x0 <= x1 && y0 <= y1) {
+        v.set("face_box", rectJson({r.x + int(std::floor(x0)), r.y + int(std::floor(y0)), int(std::ceil(x1 - x0)),
+                                    int(std::ceil(y1 - y0))}));
+      }
+    }
     // The map overlay: the selected marker's target and the last correction's old and new vertex, on screen.
     if (view_.mapEdit.active && doc_)
       v.set("map", describeMapOverlay(s, rects_[i], camera_, *doc_, view_.mapEdit.marker, mapEditor_.shown()));

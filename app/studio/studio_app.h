@@ -78,6 +78,8 @@ class StudioApp : public ui::Actions {
   render::DrawStyle style(int i) const;
   const ViewSlot& slot(int i) const { return slots_[i]; }
   /// The viewports' rectangles as last laid out (for hover picking and screenshots).
+  /// The metrics strips' rectangles as the UI laid them out (the screenshot sidecar records them).
+  void setOverlayRects(std::vector<render::ViewRect> metrics) { metricsRects_ = std::move(metrics); }
   void setViewRects(const std::vector<render::ViewRect>& rects) { rects_ = rects; }
   const std::vector<render::ViewRect>& viewRects() const { return rects_; }
 
@@ -143,7 +145,8 @@ class StudioApp : public ui::Actions {
   void pollLoader();
   void applyStartupEdits();
   void applySession(const Session& s);
-  void updateSlot(int view);
+  void updateSlotGeometryAndMetrics(int view);
+  void resolvePoseSetColors();
   void updateModels(double now);
   void updateInspector();
   void updateMapModel();
@@ -166,9 +169,17 @@ class StudioApp : public ui::Actions {
   DocumentLoader loader_;
   std::unique_ptr<Document> doc_;
   std::unique_ptr<SolveScheduler> scheduler_;
-  palette::PoseSetPalette palette_;
+  palette::PoseSetColors palette_;  ///< resolved over the sets both solvers have on the face at the shown frame
+  struct OffscreenSets {            ///< the sets of a solver no viewport shows (resolvePoseSetColors)
+    const Document* doc = nullptr;
+    int frame = -1;
+    uint64_t revision = 0;
+    std::vector<uint64_t> keys;
+  };
+  OffscreenSets offscreenSets_[2];
   ViewSlot slots_[2];
   std::vector<render::ViewRect> rects_;
+  std::vector<render::ViewRect> metricsRects_;
   MapEditor mapEditor_;
   ExportJob export_;
   std::optional<std::pair<core::SolverKind, std::string>> exportQueued_;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "app/studio/studio_app.h"
@@ -21,7 +22,7 @@ TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
   TempDir tmp;
   studio::StudioApp app(synchronousOptions(tmp.path()));
   ASSERT_NE(app.document(), nullptr);
-  EXPECT_TRUE(app.startupError().empty());
+  EXPECT_TRUE(app.startupError().empty()) << app.startupError();
   app.update(0.0);
   app.setViewRects({{0, 0, 800, 600}});
   EXPECT_TRUE(app.settled());
@@ -42,7 +43,8 @@ TEST(StudioApp, OpensTheEmbeddedDefaultAndDrivesTheViewports) {
   app.viewChanged();
   app.update(0.02);
   r.drawView({0, 0, 800, 600}, app.camera(), app.content(0), app.style(0));
-  EXPECT_EQ(r.uploadStats().uploads, first + 2) << "face colours and error-vector colours";
+  EXPECT_EQ(r.uploadStats().uploads, first + 4)
+      << "face colours, error-vector colours and the two marker layers' colours (their rims follow the face)";
 
   // Layers toggle what a viewport contains.
   app.view().layers.targets = app.view().layers.reconstructed = app.view().layers.errors = false;
@@ -236,4 +238,101 @@ TEST(StudioApp, LegendCountsWhatTheViewportShows) {
   check("zoomed");
   EXPECT_LT(app.model().bp.legendScope.visibleShare, 0.5 * frontShare);
   EXPECT_LT(app.slot(0).visibilityMs, 250.0);
+}
+
+TEST(StudioApp, ASetHasOneColourInEveryViewPaneLegendAndRun) {
+  TempDir tmp;
+  std::map<std::string, ui::Rgb> seen;  // poses -> colour, over everything below
+  int checked = 0, shared = 0;
+  auto record = [&](const ui::SolverView& sv, const std::string& where) {
+    for (const ui::LegendEntry& e : sv.legend) {
+      const std::string key = e.poseA + "+" + e.poseB;
+      auto [it, fresh] = seen.emplace(key, e.color);
+      EXPECT_EQ(it->second, e.color) << key << " in " << where;
+      ++checked;
+      shared += !fresh;
+    }
+  };
+  for (int run = 0; run < 2; ++run) {
+    studio::StudioApp app(synchronousOptions(tmp.path()));
+    app.setFrame(run == 0 ? 300 : 450);
+    app.setFrame(300);
+    app.setViewRects({{0, 0, 800, 600}});
+    app.update(0.0);
+    record(app.model().bp, "the BP view, run " + std::to_string(run));
+    app.view().mode = ui::ViewMode::Compare;
+    app.viewChanged();
+    app.setViewRects({{0, 0, 400, 600}, {400, 0, 400, 600}});
+    app.update(0.1);
+    record(app.model().bp, "the compare view's BP pane, run " + std::to_string(run));
+    record(app.model().independent, "the compare view's baseline pane, run " + std::to_string(run));
+    app.view().mode = ui::ViewMode::Independent;
+    app.viewChanged();
+    app.setViewRects({{0, 0, 800, 600}});
+    app.update(0.2);
+    record(app.model().independent, "the baseline view, run " + std::to_string(run));
+  }
+  EXPECT_GT(shared, checked / 2) << "sets were seen in several places";
+  // Sets on screen at once are apart: the legends of the compare view name distinct colours for distinct sets.
+  std::set<ui::Rgb> colours;
+  for (const auto& [poses, c] : seen) colours.insert(c);
+  EXPECT_EQ(colours.size(), seen.size());
+}
+
+TEST(StudioApp, CurvesNameTheShownSolverAndOverlayTheTruthAndTheTimelineTheBaselinesFlips) {
+  TempDir tmp;
+  studio::StudioApp app(synchronousOptions(tmp.path()));
+  app.setViewRects({{0, 0, 800, 600}});
+  app.update(0.0);
+  const studio::Document& d = *app.document();
+  ASSERT_EQ(d.truthCurves.rows(), d.numFrames()) << "the embedded default has its truth curves";
+  auto checkCurves = [&](const std::string& solver) {
+    const ui::CurvesModel& c = app.model().curves;
+    EXPECT_NE(c.title.find("(" + solver + ")"), std::string::npos) << c.title;
+    EXPECT_TRUE(c.hasTruth);
+    ASSERT_EQ(c.truth.size(), c.series.size());
+    int truths = 0;
+    for (size_t k = 0; k < c.series.size(); ++k)
+      if (c.truth[k]) {
+        ++truths;
+        ASSERT_GT(k, 0u);
+        EXPECT_EQ(c.colors[k], c.colors[k - 1]) << "a truth curve has its pose's colour";
+        const std::string pose = c.names[k].substr(0, c.names[k].find(" (truth)"));
+        const int p = d.rig.poseIndex(pose);
+        ASSERT_GE(p, 0) << c.names[k];
+        for (int f = 0; f < d.numFrames(); f += 50) EXPECT_FLOAT_EQ(c.series[k][f], float(d.truthCurves(f, p)));
+      }
+    EXPECT_EQ(2 * truths, static_cast<int>(c.series.size())) << "each pose's curve with its truth";
+  };
+  checkCurves("BP");
+  EXPECT_TRUE(app.model().timeline.overlayFlips.empty()) << "no overlay outside the compare view";
+  app.view().mode = ui::ViewMode::Independent;
+  app.viewChanged();
+  app.update(0.1);
+  checkCurves("independent");
+  EXPECT_EQ(app.model().curves.title.find("BP"), std::string::npos);
+  app.view().mode = ui::ViewMode::Compare;
+  app.viewChanged();
+  app.setViewRects({{0, 0, 400, 600}, {400, 0, 400, 600}});
+  app.update(0.2);
+  const ui::TimelineModel& tl = app.model().timeline;
+  ASSERT_EQ(tl.overlayFlips.size(), tl.flips.size());
+  double bp = 0, base = 0;
+  for (size_t f = 1; f < tl.flips.size(); ++f) bp += tl.flips[f], base += tl.overlayFlips[f];
+  EXPECT_LT(bp, base) << "the overlay is the baseline's flips, which BP's smoothing reduces";
+
+  // truth_curves.csv beside a take: columns by pose name, rows by the take's frame numbers, the rest NaN.
+  const fs::path csv = fs::path(tmp.path()) / "truth_curves.csv";
+  {
+    std::ofstream o(csv);
+    o << "frame," << d.rig.poseNames[2] << ",notAPose," << d.rig.poseNames[0] << "\n";
+    for (int f = 5; f < 10; ++f) o << d.take.frameNumbers[f] << "," << 0.1 * f << ",9," << 0.5 << "\n";
+  }
+  const Eigen::MatrixXd t = studio::readTruthCurves(csv.string(), d.rig, d.take);
+  ASSERT_EQ(t.rows(), d.numFrames());
+  ASSERT_EQ(t.cols(), d.rig.numPoses());
+  EXPECT_DOUBLE_EQ(t(7, 2), 0.7);
+  EXPECT_DOUBLE_EQ(t(9, 0), 0.5);
+  EXPECT_TRUE(std::isnan(t(4, 2)));
+  EXPECT_TRUE(std::isnan(t(7, 1)));
 }

@@ -232,3 +232,115 @@ TEST_F(StudioGui, MissingFilesAndMovedSessionsExitWithAMessage) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("poseset"), std::string::npos) << r.output;
 }
+
+TEST_F(StudioGui, ASetHasTheSameColourInTwoRunsAndBothPanesAndIsOnScreenInIt) {
+  std::map<std::string, std::vector<int>> colourOf;
+  for (const char* name : {"run1.png", "run2.png"}) {
+    const Result r = shoot(name, "--view compare --coloring poseset --unlit --hide markers,metrics --frame 300");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Image img = loadPng(path(name));
+    const auto info = sidecar(path(name));
+    const auto& views = info.find("views")->asArray();
+    ASSERT_EQ(views.size(), 2u);
+    for (const auto& v : views) {
+      const auto& rect = v.find("rect")->asArray();
+      std::set<std::tuple<int, int, int>> onScreen;
+      for (int y = int(rect[1].asNumber()); y < int(rect[1].asNumber() + rect[3].asNumber()); ++y)
+        for (int x = int(rect[0].asNumber()); x < int(rect[0].asNumber() + rect[2].asNumber()); ++x) {
+          const unsigned char* p = img.at(x, y);
+          onScreen.insert({p[0], p[1], p[2]});
+        }
+      for (const auto& e : v.find("legend")->asArray()) {
+        const std::string poses = e.stringOr("poses", "");
+        std::vector<int> c;
+        for (const auto& x : e.find("color")->asArray()) c.push_back(static_cast<int>(x.asNumber()));
+        auto [it, fresh] = colourOf.emplace(poses, c);
+        EXPECT_EQ(it->second, c) << poses << " in " << name << " (" << v.stringOr("solver", "") << ")";
+        if (e.find("coverage")->asNumber() > 0.02) {
+          EXPECT_TRUE(onScreen.count({c[0], c[1], c[2]})) << poses << ": its legend colour is drawn on the face";
+        }
+      }
+    }
+  }
+  // Distinct sets on screen together have distinct colours.
+  std::set<std::vector<int>> colours;
+  for (const auto& [poses, c] : colourOf) colours.insert(c);
+  EXPECT_EQ(colours.size(), colourOf.size());
+}
+
+TEST_F(StudioGui, FlipsColouringHasAKeyThatCountsTheFlips) {
+  const Result r = shoot("flips.png", "--view compare --coloring flips --frame 300");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto info = sidecar(path("flips.png"));
+  const auto& views = info.find("views")->asArray();
+  ASSERT_EQ(views.size(), 2u);
+  for (const auto& v : views) {
+    const auto& key = v.find("key")->asArray();
+    ASSERT_EQ(key.size(), 3u) << "changed, kept, skin";
+    EXPECT_EQ(static_cast<int>(key[0].find("features")->asNumber()),
+              static_cast<int>(v.find("frame_flips")->asNumber()));
+    EXPECT_GT(key[0].find("features")->asNumber() + key[1].find("features")->asNumber(), 0);
+  }
+}
+
+TEST_F(StudioGui, TheFrameSlidersGrabIsOverThePlayheadAndTheFinishedBarIsNotAmber) {
+  const Result r = shoot("timeline.png", "--frame 420");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Image img = loadPng(path("timeline.png"));
+  auto is = [&](int x, int y, int R, int G, int B) {
+    const unsigned char* p = img.at(x, y);
+    return std::abs(p[0] - R) <= 2 && std::abs(p[1] - G) <= 2 && std::abs(p[2] - B) <= 2;
+  };
+  // The solve-state strip: rows mostly solved green with a white playhead; the slider's grab (ImGui's dark-style
+  // SliderGrab blue) in the rows above it.
+  int stripY = -1, playheadX = -1;
+  for (int y = img.h - 1; y > img.h / 2 && stripY < 0; --y) {
+    int green = 0, white = -1;
+    for (int x = 0; x < img.w / 2; ++x) {
+      green += is(x, y, 60, 170, 90);
+      if (is(x, y, 255, 255, 255)) white = x;
+    }
+    if (green > img.w / 4 && white >= 0) stripY = y, playheadX = white;
+  }
+  ASSERT_GE(stripY, 0) << "no solve-state strip found";
+  int grabX0 = -1, grabX1 = -1;
+  for (int y = stripY - 8; y > stripY - 60 && grabX0 < 0; --y)
+    for (int x = 0; x < img.w / 2; ++x)
+      if (is(x, y, 61, 133, 224)) {
+        if (grabX0 < 0) grabX0 = x;
+        grabX1 = x;
+      }
+  ASSERT_GE(grabX0, 0) << "no slider grab found above the strip";
+  EXPECT_NEAR(0.5 * (grabX0 + grabX1), playheadX - 0.5, 2.0)
+      << "grab " << grabX0 << ".." << grabX1 << ", playhead " << playheadX;
+  // Everything is solved: no amber ("in progress") anywhere in the timeline.
+  int amber = 0;
+  for (int y = stripY - 60; y < img.h; ++y)
+    for (int x = 0; x < img.w / 2; ++x) amber += is(x, y, 235, 175, 40) || is(x, y, 230, 179, 0);
+  EXPECT_EQ(amber, 0);
+}
+
+TEST_F(StudioGui, MetricsNeverCoverTheFace) {
+  for (const char* size : {"1280x720", "1600x900", "1920x1080"}) {
+    const std::string name = std::string("metrics-") + size + ".png";
+    const Result r = run(std::string(BLENDMAP_XVFB_RUN) + " -a -s '-screen 0 1920x1080x24' " + BLENDMAP_STUDIO +
+                         " --screenshot " + path(name) + " --size " + size + " --timeout 300 --config-dir " +
+                         (dir_ / "cfg").string() + " --view compare --frame 300");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto info = sidecar(path(name));
+    const auto& views = info.find("views")->asArray();
+    ASSERT_EQ(views.size(), 2u) << size;
+    for (const auto& v : views) {
+      ASSERT_TRUE(v.find("metrics") && v.find("face_box")) << size;
+      const auto& m = v.find("metrics")->asArray();
+      const auto& f = v.find("face_box")->asArray();
+      const double mx = m[0].asNumber(), my = m[1].asNumber(), mw = m[2].asNumber(), mh = m[3].asNumber();
+      const double fx = f[0].asNumber(), fy = f[1].asNumber(), fw = f[2].asNumber(), fh = f[3].asNumber();
+      EXPECT_GT(mh, 0) << size;
+      EXPECT_GT(fw * fh, 1000) << size << ": the face is on screen";
+      const bool apart = mx + mw <= fx || fx + fw <= mx || my + mh <= fy || fy + fh <= my;
+      EXPECT_TRUE(apart) << size << " " << v.stringOr("solver", "") << ": metrics [" << mx << "," << my << " " << mw
+                         << "x" << mh << "] over the face [" << fx << "," << fy << " " << fw << "x" << fh << "]";
+    }
+  }
+}
