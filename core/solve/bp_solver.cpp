@@ -160,10 +160,10 @@ BpFrameStats BpSolver::solvePruned(const float* unary, const std::vector<int>& p
   po.ks = ks;
   po.kt = previous.empty() ? 0.0 : kt;
   po.maxCandidates = options_.pruneCap;
-  const CandidateLabels lists = pruneLabels(labels_, graph_, unary, po);
-  BpFrameStats stats = pruned_->solveFrame(lists, previous, ks, kt, labelsOut, visitor, frameIndex);
-  stats.candidates = lists.meanSize();
-  stats.capped = lists.cut;
+  pruneLabels(labels_, graph_, unary, po, lists_);
+  BpFrameStats stats = pruned_->solveFrame(lists_, previous, ks, kt, labelsOut, visitor, frameIndex);
+  stats.candidates = lists_.meanSize();
+  stats.capped = lists_.cut;
   return stats;
 }
 

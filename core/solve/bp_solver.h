@@ -130,6 +130,7 @@ class BpSolver {
   const FeatureGraph& graph_;
   BpOptions options_;
   std::unique_ptr<class PrunedBpSolver> pruned_;  ///< the pruned path's state, made on its first use
+  CandidateLabels lists_;                         ///< the pruned path's lists of the last frame (buffers reused)
   BpLayout layout_;
   size_t stride_ = 0;            ///< floats per message / theta / belief: layout_.size()
   DirectedEdges edges_;          ///< the graph's directed edges, one message each

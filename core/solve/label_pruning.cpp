@@ -9,8 +9,18 @@ namespace blendmap::core {
 
 CandidateLabels pruneLabels(const LabelSet& labels, const FeatureGraph& graph, const float* unary,
                             const PruneOptions& options) {
-  const int nf = graph.numFeatures(), L = labels.size();
   CandidateLabels out;
+  pruneLabels(labels, graph, unary, options, out);
+  return out;
+}
+
+void pruneLabels(const LabelSet& labels, const FeatureGraph& graph, const float* unary, const PruneOptions& options,
+                 CandidateLabels& out) {
+  const int nf = graph.numFeatures(), L = labels.size();
+  out.offsets.assign(1, 0);
+  out.labels.clear();
+  out.unary.clear();
+  out.cut = 0;
   out.offsets.reserve(nf + 1);
   std::vector<int> keep, who1;
   std::vector<double> best1, best2;
@@ -75,7 +85,6 @@ CandidateLabels pruneLabels(const LabelSet& labels, const FeatureGraph& graph, c
     }
     out.offsets.push_back(static_cast<int>(out.labels.size()));
   }
-  return out;
 }
 
 }  // namespace blendmap::core

@@ -49,5 +49,8 @@ struct PruneOptions {
 /// the exact bound keeps is never dropped.
 CandidateLabels pruneLabels(const LabelSet& labels, const FeatureGraph& graph, const float* unary,
                             const PruneOptions& options);
+/// The same into `out`, reusing its buffers (per-frame lists of a dense take are tens of MB).
+void pruneLabels(const LabelSet& labels, const FeatureGraph& graph, const float* unary, const PruneOptions& options,
+                 CandidateLabels& out);
 
 }  // namespace blendmap::core

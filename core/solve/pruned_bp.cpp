@@ -32,10 +32,18 @@ size_t PrunedBpSolver::memoryBytes() const {
 
 void PrunedBpSolver::remapMessages(const CandidateLabels& next) {
   const int ne = edges_.size();
-  std::vector<size_t> offset(ne + 1, 0);
+  // The previous frame's buffers are reused: a fresh allocation per frame (186 MB of messages on the dense ICT graph
+  // with exact lists) costs more in page faults than the messages themselves.
+  std::vector<size_t>& offset = spareOffset_;
+  offset.assign(ne + 1, 0);
   for (int e = 0; e < ne; ++e) offset[e + 1] = offset[e] + static_cast<size_t>(next.size(edges_.target[e]));
-  std::vector<float> m(offset[ne], 0.0f);
-  if (options_.warmStart && !messages_.empty()) {
+  std::vector<float>& m = spareMessages_;
+  const bool warm = options_.warmStart && !messages_.empty();
+  if (warm)
+    m.resize(offset[ne]);  // every entry is written below
+  else
+    m.assign(offset[ne], 0.0f);
+  if (warm) {
     for (int e = 0; e < ne; ++e) {
       const int j = edges_.target[e];
       const int* oldL = lists_.labels.data() + lists_.offsets[j];
@@ -51,8 +59,8 @@ void PrunedBpSolver::remapMessages(const CandidateLabels& next) {
       }
     }
   }
-  messages_ = std::move(m);
-  msgOffset_ = std::move(offset);
+  std::swap(messages_, m);
+  std::swap(msgOffset_, offset);
   lists_.offsets = next.offsets;
   lists_.labels = next.labels;
 }

@@ -53,6 +53,8 @@ class PrunedBpSolver {
   std::vector<float> theta_;   ///< per candidate: R + k_t S(., previous)
   std::vector<float> lookup_;  ///< L entries, +inf but while a message is built
   std::vector<float> A_, belief_, h_;
+  std::vector<float> spareMessages_;  ///< the previous frame's messages' buffer, reused by the next remap
+  std::vector<size_t> spareOffset_;
   std::vector<uint8_t> dirty_;  ///< per directed edge: an input changed since the message was last sent
   long sent_ = 0;               ///< messages computed in the current frame
 };
