@@ -85,6 +85,13 @@ std::string writeBytes(const fs::path& path, std::string_view data) {
   return path.string();
 }
 
+// The tiny rig of the fuzz harness in `d`: the grid neutral and two poses a and b (bump +0.5 and -0.5).
+void writeGridRig(const fs::path& d) {
+  writeBytes(d / "neutral.obj", gridObj(0.0));
+  writeBytes(d / "a.obj", gridObj(0.5));
+  writeBytes(d / "b.obj", gridObj(-0.5));
+}
+
 // The input as a file named input.<extension> in the scratch folder.
 std::string inputFile(std::string_view data, const char* extension) {
   return writeBytes(scratchDir() / (std::string("input.") + extension), data);
@@ -261,9 +268,7 @@ std::string rigCacheFuzzRig() {
   static const std::string dir = [] {
     const fs::path d = scratchDir() / "cache_rig";
     fs::create_directories(d);
-    writeBytes(d / "neutral.obj", gridObj(0.0));
-    writeBytes(d / "a.obj", gridObj(0.5));
-    writeBytes(d / "b.obj", gridObj(-0.5));
+    writeGridRig(d);
     return d.string();
   }();
   return dir;
@@ -295,9 +300,7 @@ const fs::path& manifestFolder() {
   static const fs::path dir = [] {
     const fs::path d = scratchDir() / "manifest";
     fs::create_directories(d);
-    writeBytes(d / "neutral.obj", gridObj(0.0));
-    writeBytes(d / "a.obj", gridObj(0.5));
-    writeBytes(d / "b.obj", gridObj(-0.5));
+    writeGridRig(d);
     writeBytes(d / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     return d;
   }();

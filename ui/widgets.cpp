@@ -46,19 +46,35 @@ bool logParameter(const char* label, double* v, double typedMin, double typedMax
   return changed;
 }
 
+namespace {
+// A full-width strip over the frames (a plot or the slider): its place, the frame axis both share so their
+// playheads line up, and the frame the mouse drags it to (-1 when not dragged).
+struct FrameStrip {
+  ImVec2 origin;
+  float width;
+  FrameAxis axis;
+  int dragTo = -1;
+};
+FrameStrip frameStrip(const char* id, int numFrames, float height) {
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float w = std::max(10.0f, ImGui::GetContentRegionAvail().x);
+  FrameStrip strip{p, w, FrameAxis{p.x, w, numFrames}};
+  ImGui::InvisibleButton(id, ImVec2(w, height));
+  if (ImGui::IsItemActive() && numFrames > 0) strip.dragTo = strip.axis.frameAt(ImGui::GetIO().MousePos.x);
+  return strip;
+}
+}  // namespace
+
 bool plotFrames(const char* id, const std::vector<const std::vector<float>*>& series, const std::vector<Rgb>& colors,
                 int numFrames, int frame, float height, const std::string& label, int& scrubTo,
                 const PlotStyle& style) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const ImVec2 p = ImGui::GetCursorScreenPos();
-  const float w = std::max(10.0f, ImGui::GetContentRegionAvail().x);
-  const FrameAxis axis{p.x, w, numFrames};
-  ImGui::InvisibleButton(id, ImVec2(w, height));
-  bool scrub = false;
-  if (ImGui::IsItemActive() && numFrames > 0) {
-    scrubTo = axis.frameAt(ImGui::GetIO().MousePos.x);
-    scrub = true;
-  }
+  const FrameStrip strip = frameStrip(id, numFrames, height);
+  const ImVec2 p = strip.origin;
+  const float w = strip.width;
+  const FrameAxis& axis = strip.axis;
+  const bool scrub = strip.dragTo >= 0;
+  if (scrub) scrubTo = strip.dragTo;
   dl->AddRectFilled(p, ImVec2(p.x + w, p.y + height), IM_COL32(24, 26, 32, 255));
   const float textH = ImGui::GetTextLineHeight();
   const float rulerH = style.ruler ? textH + 5 : 0.0f;
@@ -121,15 +137,14 @@ bool plotFrames(const char* id, const std::vector<const std::vector<float>*>& se
 
 bool frameSlider(const char* id, int numFrames, int& frame, float height) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const ImVec2 p = ImGui::GetCursorScreenPos();
-  const float w = std::max(10.0f, ImGui::GetContentRegionAvail().x);
-  const FrameAxis axis{p.x, w, numFrames};
-  ImGui::InvisibleButton(id, ImVec2(w, height));
+  const FrameStrip strip = frameStrip(id, numFrames, height);
+  const ImVec2 p = strip.origin;
+  const float w = strip.width;
+  const FrameAxis& axis = strip.axis;
   bool changed = false;
-  if (ImGui::IsItemActive() && numFrames > 0) {
-    const int f = axis.frameAt(ImGui::GetIO().MousePos.x);
-    changed = f != frame;
-    frame = f;
+  if (strip.dragTo >= 0) {
+    changed = strip.dragTo != frame;
+    frame = strip.dragTo;
   }
   const bool hot = ImGui::IsItemHovered() || ImGui::IsItemActive();
   dl->AddRectFilled(p, ImVec2(p.x + w, p.y + height),

@@ -16,8 +16,7 @@ bool LabelConstraints::touches(int frame) const {
   return false;
 }
 
-void LabelConstraints::apply(int frame, const LabelSet& labels, const std::vector<std::string>& featureNames,
-                             float* unary) const {
+void LabelConstraints::apply(int frame, const LabelSet& labels, float* unary) const {
   const int L = labels.size();
   const float inf = std::numeric_limits<float>::infinity();
   for (const LabelConstraint& c : items) {
@@ -43,6 +42,7 @@ LabelConstraints parseLabelConstraints(const std::string& text, const std::strin
                                        const std::vector<std::string>& poseNames) {
   LabelConstraints out;
   out.source = source;
+  out.featureNames = featureNames;
   const Json doc = Json::parse(text, source);
   const Json* list = doc.isObject() ? doc.find("constraints") : nullptr;
   if (!list || !list->isArray())

@@ -30,12 +30,13 @@ struct LabelConstraint {
 struct LabelConstraints {
   std::string source;  ///< the file
   std::vector<LabelConstraint> items;
+  std::vector<std::string> featureNames;  ///< the run's features' marker names, for errors
   bool empty() const { return items.empty(); }
   /// Whether some constraint covers frame index `frame`.
   bool touches(int frame) const;
   /// Sets the unary cost of every label the constraints rule out at frame index `frame` to +infinity (`unary` F by
   /// L row-major). Throws Error naming the constraint, the marker and the frame when a feature is left no label.
-  void apply(int frame, const LabelSet& labels, const std::vector<std::string>& featureNames, float* unary) const;
+  void apply(int frame, const LabelSet& labels, float* unary) const;
 };
 
 /// Parses the constraints JSON text. `featureNames` are the run's features' marker names, `frameNumbers` the take's,

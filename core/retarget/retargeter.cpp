@@ -234,10 +234,7 @@ const float* Retargeter::constrainedUnary(int frame, const FrameCosts& costs, co
                                           std::vector<float>& scratch) const {
   if (!params.constraints || !params.constraints->touches(frame)) return costs.unary.data();
   scratch = costs.unary;
-  std::vector<std::string> names;
-  names.reserve(featureMarkers_.size());
-  for (int m : featureMarkers_) names.push_back(take_->markerNames[m]);
-  params.constraints->apply(frame, labels(), names, scratch.data());
+  params.constraints->apply(frame, labels(), scratch.data());
   return scratch.data();
 }
 

@@ -24,7 +24,7 @@ TreeBound::TreeBound(const LabelSet& labels, const FeatureGraph& graph) : labels
   std::vector<std::vector<char>> inForest;
   // Greedy cover: each forest takes the edges no forest holds yet first (Kruskal's union-find), then fills up with
   // covered ones so that it spans; stop when every edge is in some forest.
-  for (size_t covered = 0; covered < edges.size() || inForest.empty();) {
+  while (inForest.empty() || std::find(uses.begin(), uses.end(), 0) != uses.end()) {
     std::vector<int> up(nf);
     std::iota(up.begin(), up.end(), 0);
     std::vector<char> take(edges.size(), 0);
@@ -36,13 +36,9 @@ TreeBound::TreeBound(const LabelSet& labels, const FeatureGraph& graph) : labels
         up[a] = b;
         take[e] = 1;
       }
-    size_t fresh = 0;
-    for (size_t e = 0; e < edges.size(); ++e)
-      if (take[e]) fresh += uses[e]++ == 0;
-    covered += fresh;
+    // The first pass always takes an uncovered edge (a fresh forest has no cycle yet), so this terminates.
+    for (size_t e = 0; e < edges.size(); ++e) uses[e] += take[e];
     inForest.push_back(std::move(take));
-    if (fresh == 0 && !edges.empty()) break;  // cannot happen (an uncovered edge always fits a fresh forest)
-    if (edges.empty()) break;
   }
   for (const std::vector<char>& take : inForest) {
     std::vector<std::vector<std::pair<int, double>>> adj(nf);
@@ -137,30 +133,24 @@ LowerBoundResult TreeBound::bound(const float* unary, const std::vector<int>& pr
     if (K == 1 || it == options.iterations) break;
     if (target - out.bound <= options.gapTolerance * std::fabs(target)) break;
     // Subgradient: g_{k,i}(l) = [x_{k,i} = l] - (1/K) sum_k' [x_{k',i} = l]; it sums to 0 over k, as lambda must.
+    // Only features where the forests disagree have one.
+    std::vector<std::pair<size_t, double>> g;  // (index into lambda[k] for forest k = entry / n, value)
     std::map<int, int> count;
     double norm2 = 0.0;
-    for (int i = 0; i < nf; ++i) {
-      count.clear();
-      for (int k = 0; k < K; ++k) ++count[x[k][i]];
-      if (count.size() == 1) continue;  // the forests agree: no gradient here
-      for (int k = 0; k < K; ++k)
-        for (auto [l, c] : count) {
-          const double g = (x[k][i] == l ? 1.0 : 0.0) - static_cast<double>(c) / K;
-          norm2 += g * g;
-        }
-    }
-    if (norm2 == 0.0) break;  // every forest picks the same labelling: it is optimal and the bound is tight
-    const double step = std::max(target - value, 1e-3 * std::fabs(target) + 1e-9) / norm2;
     for (int i = 0; i < nf; ++i) {
       count.clear();
       for (int k = 0; k < K; ++k) ++count[x[k][i]];
       if (count.size() == 1) continue;
       for (int k = 0; k < K; ++k)
         for (auto [l, c] : count) {
-          const double g = (x[k][i] == l ? 1.0 : 0.0) - static_cast<double>(c) / K;
-          lambda[k][static_cast<size_t>(i) * L + l] += step * g;
+          const double v = (x[k][i] == l ? 1.0 : 0.0) - static_cast<double>(c) / K;
+          g.emplace_back(static_cast<size_t>(k) * n + static_cast<size_t>(i) * L + l, v);
+          norm2 += v * v;
         }
     }
+    if (norm2 == 0.0) break;  // every forest picks the same labelling: it is optimal and the bound is tight
+    const double step = std::max(target - value, 1e-3 * std::fabs(target) + 1e-9) / norm2;
+    for (auto [at, v] : g) lambda[at / n][at % n] += step * v;
   }
   return out;
 }
